@@ -1,0 +1,1 @@
+ps1x_module(asm ps1x_common)

@@ -1,0 +1,13 @@
+# The ps1x executable: one file per subcommand (cmd_*.cpp), listed in commands.def.
+file(GLOB _cli_src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+list(FILTER _cli_src EXCLUDE REGEX "_test\\.cpp$")
+add_executable(ps1x ${_cli_src})
+target_include_directories(ps1x PRIVATE ${PROJECT_SOURCE_DIR}/src)
+set(_cli_libs ps1x_common CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
+foreach(m asm profile validate reference power image gl codegen scene)
+  if(TARGET ps1x_${m})
+    list(APPEND _cli_libs ps1x_${m})
+  endif()
+endforeach()
+target_link_libraries(ps1x PRIVATE ${_cli_libs} ps1x_warnings)
+target_compile_definitions(ps1x PRIVATE PS1X_VERSION="${PROJECT_VERSION}")

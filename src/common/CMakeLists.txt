@@ -1,0 +1,1 @@
+ps1x_module(common fmt::fmt glm::glm)
