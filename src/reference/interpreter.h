@@ -1,0 +1,64 @@
+// The CPU reference interpreter: the single C++ statement of every hardware rule
+// (docs/arithmetic.md, ps1x-reference.md sections 4-7 and 11). It is the oracle every GL engine
+// is compared against.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "asm/program.h"
+#include "common/diagnostic.h"
+#include "common/inputs.h"
+#include "profile/profile.h"
+#include "reference/run_result.h"
+#include "validate/plan.h"
+
+namespace ps1x {
+
+// One stage at one pixel, for `ps1x run --trace X,Y`.
+struct TraceSource {
+  std::string text;          // the source as written: "1-r0.a"
+  std::array<double, 4> raw{};       // register value read (counts; raw floats under `float`)
+  std::array<double, 4> modified{};  // after selector and modifiers, in counts (may be .5)
+};
+struct TraceInstruction {
+  int instruction = 0;        // Program::instructions index
+  std::string text;           // asm line
+  std::vector<TraceSource> sources;
+  std::array<double, 4> exact{};   // the operation's exact result after the shift, in counts
+  std::array<double, 4> result{};  // after rounding, _sat and range clamp, in counts
+  uint8_t written = 0;              // mask bits written
+  uint8_t saturated = 0;            // bits clamped by _sat
+  uint8_t clipped = 0;              // bits clamped at the profile range
+};
+struct TraceStage {
+  int stage = 0;
+  std::vector<TraceInstruction> instructions;
+};
+struct PixelTrace {
+  int x = 0, y = 0;
+  bool covered = true;
+  bool killed = false;
+  std::vector<TraceStage> stages;
+  std::array<double, 4> final_counts{};  // r0
+  std::array<double, 4> final_real{};    // r0 / D
+  std::array<int, 4> final_8bit{};       // as an 8-bit render target holds it
+};
+
+struct ReferenceOptions {
+  std::optional<std::pair<int, int>> trace_pixel;  // (x, y)
+  bool keep_stage_images = true;  // false: only r0 (faster, for benchmarks and searches)
+};
+
+struct ReferenceOutput {
+  RunResult result;
+  std::optional<PixelTrace> trace;
+  Diagnostics diagnostics;  // warnings such as undefined alpha after `phase`
+};
+
+// Expects a validated program and its plan. Never throws on user input.
+ReferenceOutput RunReference(const Program& program, const Plan& plan, const Profile& profile,
+                             const ShaderInputs& inputs, const ReferenceOptions& options = {});
+
+}  // namespace ps1x
