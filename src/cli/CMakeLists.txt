@@ -11,3 +11,5 @@ foreach(m asm profile validate reference power image gl codegen scene)
 endforeach()
 target_link_libraries(ps1x PRIVATE ${_cli_libs} ps1x_warnings)
 target_compile_definitions(ps1x PRIVATE PS1X_VERSION="${PROJECT_VERSION}")
+# build/ps1x, the path the README uses.
+set_target_properties(ps1x PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
