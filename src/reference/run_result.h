@@ -5,10 +5,9 @@
 
 #include <array>
 #include <cstdint>
+#include <glm/vec4.hpp>
 #include <string>
 #include <vector>
-
-#include <glm/vec4.hpp>
 
 #include "asm/program.h"
 
@@ -29,20 +28,20 @@ struct ChannelCounts {
 };
 
 struct StageResult {
-  int stage = 0;                      // Plan::stages index
-  std::vector<int> instructions;      // Program::instructions indices
-  std::vector<RegisterImage> written; // registers this stage wrote, masked channels only
+  int stage = 0;                       // Plan::stages index
+  std::vector<int> instructions;       // Program::instructions indices
+  std::vector<RegisterImage> written;  // registers this stage wrote, masked channels only
   ChannelCounts counts;
-  double milliseconds = 0;            // engine time for this stage (0 where not measured)
+  double milliseconds = 0;  // engine time for this stage (0 where not measured)
 };
 
 struct RunResult {
   int width = 0, height = 0;
-  int grid_denominator = 0;           // 0 for float
-  std::vector<StageResult> stages;    // live stages in execution order
-  RegisterImage r0;                   // final colour register (background where uncovered)
-  std::vector<uint8_t> killed;        // 1 where texkill discarded the pixel (empty: none)
-  std::vector<float> depth;           // texdepth/texm3x2depth output (empty: not written)
+  int grid_denominator = 0;         // 0 for float
+  std::vector<StageResult> stages;  // live stages in execution order
+  RegisterImage r0;                 // final colour register (background where uncovered)
+  std::vector<uint8_t> killed;      // 1 where texkill discarded the pixel (empty: none)
+  std::vector<float> depth;         // texdepth/texm3x2depth output (empty: not written)
   ChannelCounts totals;
 };
 
