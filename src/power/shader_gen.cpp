@@ -1,0 +1,391 @@
+#include "power/shader_gen.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "power/chain_eval.h"
+#include "power/fit.h"
+#include "power/quantize.h"
+
+namespace ps1x::power {
+
+namespace {
+
+void Error(Diagnostics* d, const char* code, std::string message) {
+  if (d) d->push_back({Severity::kError, code, "", {}, std::move(message)});
+}
+
+// One row per use: its name and what the generated header says it computes.
+struct UseInfo {
+  ShaderUse use;
+  const char* name;
+  const char* summary;
+};
+constexpr UseInfo kUses[] = {
+    {ShaderUse::kPlain, "plain", "x = stage 0 red, r0 = x^n in every channel"},
+    {ShaderUse::kPhong, "phong",
+     "per-pixel Phong, seed Listing 14 layout: I = KAmb LAmb + KDiff LDiff (N.L) + "
+     "KSpec LSpec (N.H)^n"},
+    {ShaderUse::kStep, "step",
+     "smooth conditional: y = sat(x + 1 - threshold)^n, r0.rgb = lerp(low, high, y), r0.a = y"},
+    {ShaderUse::kSpot, "spot",
+     "spotlight cone falloff: r0.rgb = light N.L (L.axis)^n, r0.a = (L.axis)^n"},
+};
+
+const UseInfo& InfoOf(ShaderUse use) {
+  for (const auto& row : kUses)
+    if (row.use == use) return row;
+  return kUses[0];
+}
+
+struct Line {
+  std::string code;
+  std::string comment;
+};
+
+std::string ShiftSuffix(int shift) {
+  return shift == 0 ? "" : fmt::format("_x{}", 1 << shift);
+}
+
+// A def value that the profile quantizes to exactly `count` (the printed decimal is re-read
+// as a float and rounded with the profile's rule, ps1x-reference.md 2.1).
+double DefValueForCount(int64_t count, const Profile& p) {
+  double v = static_cast<double>(count) / p.grid_denominator;
+  for (int i = 0; i < 64; ++i) {
+    double printed = std::stod(fmt::format("{:.9g}", v));
+    double got = ConstantValue(printed, p);
+    if (got == static_cast<double>(count)) return printed;
+    v = std::nextafter(static_cast<float>(v), got < static_cast<double>(count) ? 2.0f : -2.0f);
+  }
+  return static_cast<double>(count) / p.grid_denominator;
+}
+
+std::string Num(double v) {
+  return fmt::format("{:.9g}", v);
+}
+
+struct ChainRegs {
+  std::string t;           // register the chain writes (.a)
+  std::string x;           // the x source, a scalar: "r0.a" or "r0.r"
+  std::string a_tex;       // per-pixel: the register whose alpha holds A'
+  std::string c_a;         // per-pixel: c (K^(-1/m)); uniform: A'
+  std::string c_b;         // uniform: B'
+  bool last_full = false;  // the last instruction writes every channel (r0 = x^n)
+};
+
+// The power chain (technique.md 3-4): the mad with _sat (max(., 0), squaring a negative value
+// would make it positive), then the squarings, each with its own shift.
+std::vector<Line> ChainLines(const ModifierChain& chain, bool per_pixel, const ChainRegs& r) {
+  std::vector<Line> lines;
+  const int count = chain.Length();
+  for (int i = 0; i < count; ++i) {
+    bool last = i + 1 == count;
+    std::string dst = r.t + (last && r.last_full ? "" : ".a");
+    std::string op =
+        (i == 0 ? "mad" : "mul") + ShiftSuffix(chain.shifts[i]) + (i == 0 ? "_sat" : "");
+    if (i == 0 && per_pixel)
+      lines.push_back({fmt::format("{} {}, -{}.a, 1-{}, {}.a", op, dst, r.a_tex, r.x, r.c_a),
+                       "z = c - A'(1 - x), saturated (technique.md 4)"});
+    else if (i == 0)
+      lines.push_back({fmt::format("{} {}, {}, {}.a, {}.a", op, dst, r.x, r.c_a, r.c_b),
+                       "z = A' x + B', saturated"});
+    else
+      lines.push_back({fmt::format("{} {}, {}.a, {}.a", op, dst, r.t, r.t),
+                       fmt::format("z^{}{}", 1 << i, last ? " scaled by K: ~ x^n" : "")});
+  }
+  return lines;
+}
+
+// Slots of a block where vector work and the alpha chain are independent: pair them.
+struct Slot {
+  std::optional<Line> vec;
+  std::optional<Line> alpha;
+};
+std::vector<Slot> Pair(const std::vector<Line>& vec, const std::vector<Line>& alpha) {
+  std::vector<Slot> slots;
+  for (size_t i = 0; i < std::max(vec.size(), alpha.size()); ++i) {
+    Slot s;
+    if (i < vec.size()) s.vec = vec[i];
+    if (i < alpha.size()) s.alpha = alpha[i];
+    slots.push_back(s);
+  }
+  return slots;
+}
+void Alone(std::vector<Slot>* slots, const std::vector<Line>& lines) {
+  for (const auto& l : lines) slots->push_back({l, std::nullopt});
+}
+
+struct Def {
+  int reg;
+  std::array<double, 4> v;
+  std::string comment;
+};
+
+}  // namespace
+
+std::optional<ShaderUse> ParseShaderUse(const std::string& name) {
+  for (const auto& row : kUses)
+    if (name == row.name) return row.use;
+  return std::nullopt;
+}
+
+const char* ShaderUseName(ShaderUse use) {
+  return InfoOf(use).name;
+}
+
+std::optional<GeneratedShader> GeneratePowerShader(const ShaderOptions& o, Diagnostics* diags) {
+  const Profile& p = o.profile;
+  ModifierChain chain = o.chain.shifts.empty() ? UniformChain(o.m, 2) : o.chain;
+  if (!ChainLevels(o.m) || chain.m() != o.m) {
+    Error(diags, "T042",
+          fmt::format("expected m a power of two in [1, 64] matching the chain ({} shifts), "
+                      "found m = {}",
+                      chain.Length(), o.m));
+    return std::nullopt;
+  }
+  GeneratedShader g;
+  // ps.1.4 where the profile runs it (the .r selector saves nv2x's dp3), else ps.1.1.
+  g.version = o.version != 0 ? o.version : p.Runs(14) ? 14 : 11;
+  if (!p.Runs(g.version)) {
+    Error(diags, "T042",
+          fmt::format("expected a version profile '{}' runs, found ps.{}.{}", p.name,
+                      g.version / 10, g.version % 10));
+    return std::nullopt;
+  }
+  if (chain.MaxShift() >= 3 && g.version < 14) {
+    Error(diags, "T042",
+          fmt::format("expected _x2/_x4 shifts for ps.{}.{} (_x8 is ps.1.4 only, "
+                      "ps1x-reference.md 6.2), found chain {}",
+                      g.version / 10, g.version % 10, ChainText(chain)));
+    return std::nullopt;
+  }
+  auto maxn = MaxN(chain, diags);
+  if (!maxn) return std::nullopt;
+  g.max_n = maxn->max_n;
+  const bool per_pixel = !o.n.has_value();
+  const bool v14 = g.version >= 14;
+
+  // Constants and their quantized errors.
+  std::optional<PowerFit> fit;
+  std::vector<std::string> notes;
+  if (!per_pixel) {
+    double n = *o.n;
+    if (!std::isfinite(n) || n < o.m || n > maxn->max_n) {
+      Error(diags, "T040",
+            fmt::format("expected n in [m, MaxN] = [{}, {:.4f}] for chain {}, found {}", o.m,
+                        maxn->max_n, ChainText(chain), n));
+      return std::nullopt;
+    }
+    FitOutcome f = Fit(n, o.m);
+    if (!f.fit) {
+      if (diags) diags->insert(diags->end(), f.diagnostics.begin(), f.diagnostics.end());
+      return std::nullopt;
+    }
+    fit = f.fit;
+    auto q = OptimizeUniform(*fit, chain, p, diags, o.optimize ? kDefaultConstantWindow : 0);
+    if (!q) return std::nullopt;
+    g.fit_error = fit->max_error;
+    g.float_fit_quantized_error = q->float_fit.error;
+    const UniformConstants& chosen = o.optimize ? q->optimized : q->float_fit;
+    g.quantized_error = chosen.error;
+    g.a_prime = chosen.a_prime;
+    g.b_prime = chosen.b_prime;
+    if (o.optimize && !p.IsFloat()) {
+      g.a_prime = DefValueForCount(static_cast<int64_t>(ConstantValue(chosen.a_prime, p)), p);
+      g.b_prime = DefValueForCount(static_cast<int64_t>(ConstantValue(chosen.b_prime, p)), p);
+    }
+  } else {
+    double lo = o.n_min > 0 ? o.n_min : o.m, hi = o.n_max > 0 ? o.n_max : maxn->max_n;
+    if (!(lo >= o.m && hi <= maxn->max_n && lo <= hi)) {
+      Error(diags, "T040",
+            fmt::format("expected the per-pixel n range inside [m, MaxN] = [{}, {:.4f}], "
+                        "found [{}, {}]",
+                        o.m, maxn->max_n, lo, hi));
+      return std::nullopt;
+    }
+    std::vector<double> ns;
+    const double step = o.n_step > 0 ? o.n_step : 1;
+    for (double n = std::ceil(lo); n <= hi; n += step) ns.push_back(n);
+    if (ns.empty() || ns.front() != lo) ns.insert(ns.begin(), lo);
+    if (ns.back() != hi) ns.push_back(hi);
+    auto q = o.optimize ? OptimizePerPixel(ns, chain, p, diags)
+                        : OptimizePerPixel(ns, chain, p, diags, 0, 0);
+    if (!q) return std::nullopt;
+    g.c = o.optimize && !p.IsFloat()
+              ? DefValueForCount(static_cast<int64_t>(ConstantValue(q->c_best, p)), p)
+              : q->c_fit;
+    g.float_fit_quantized_error = q->worst_fit;
+    g.quantized_error = o.optimize ? q->worst_best : q->worst_fit;
+    for (const auto& e : q->entries) g.fit_error = std::max(g.fit_error, e.exact_error);
+    if (o.optimize)
+      notes.push_back(
+          "A' texels must come from the same search (`ps1x pow texture` with the "
+          "same --profile and --optimize) for this c to pay off");
+  }
+
+  // Register names: ps.1.1-1.3 sample into t#, ps.1.4 into r# with texld (ps1x-reference.md 5).
+  auto tex = [&](int s) { return fmt::format("{}{}", v14 ? "r" : "t", s); };
+  std::vector<Line> tex_lines;
+  auto sample = [&](int s, const char* what) {
+    tex_lines.push_back(
+        {v14 ? fmt::format("texld r{}, t{}", s, s) : fmt::format("tex t{}", s), what});
+  };
+  std::vector<Def> defs;
+  std::vector<Slot> slots;
+  const std::string red_note = "x = t0.r in every channel (ps.1.1-1.3 have no .r selector, 6.4)";
+  ChainRegs regs;
+  regs.c_a = "c0";
+  regs.c_b = "c1";
+  if (per_pixel)
+    defs.push_back({0, {0, 0, 0, g.c}, "a = K^(-1/m), shared by every pixel (technique.md 4)"});
+  else {
+    defs.push_back({0, {0, 0, 0, g.a_prime}, "a = A' = A K^(-1/m)"});
+    defs.push_back({1, {0, 0, 0, g.b_prime}, "a = B' = B K^(-1/m)"});
+  }
+  switch (o.use) {
+    case ShaderUse::kPlain:
+    case ShaderUse::kStep: {
+      sample(0, "x in red");
+      if (per_pixel) sample(1, "A' in alpha (ps1x pow texture)");
+      regs.t = "r0";
+      regs.a_tex = tex(1);
+      regs.x = v14 ? "r0.r" : "r0.a";
+      if (!v14) {
+        defs.push_back({2, {1, 0, 0, 0}, "selects red"});
+        Alone(&slots, {{"dp3 r0, t0, c2", red_note}});
+      }
+      if (o.use == ShaderUse::kPlain) {
+        regs.last_full = true;
+        Alone(&slots, ChainLines(chain, per_pixel, regs));
+        break;
+      }
+      if (!(o.threshold > 0 && o.threshold <= 1)) {
+        Error(diags, "T042", fmt::format("expected a threshold in (0, 1], found {}", o.threshold));
+        return std::nullopt;
+      }
+      defs.push_back({3, {0, 0, 0, 1 - o.threshold}, "a = 1 - threshold"});
+      defs.push_back(
+          {4, {o.high[0], o.high[1], o.high[2], 1}, "colour at and above the threshold"});
+      defs.push_back({5, {o.low[0], o.low[1], o.low[2], 0}, "colour well below it"});
+      Alone(&slots, {{fmt::format("add_sat r0.a, {}, c3.a", regs.x),
+                      "u = sat(x + 1 - threshold): 1 from the threshold up"}});
+      regs.x = "r0.a";
+      Alone(&slots, ChainLines(chain, per_pixel, regs));
+      Alone(&slots, {{"lrp r0.rgb, r0.a, c4, c5", "u^n selects between the colours"}});
+      break;
+    }
+    case ShaderUse::kPhong: {
+      sample(0, per_pixel ? "normal map (rgb, 0.5(N+1)) and A' (alpha)" : "normal map (rgb)");
+      sample(1, "diffuse colour KDiff");
+      sample(2, "specular colour KSpec");
+      const std::string h = v14 ? "r4" : "r1", acc = v14 ? "r3" : "r0", spec = v14 ? "r2" : "r1",
+                        n = tex(0);
+      defs[0].v = {o.ambient[0], o.ambient[1], o.ambient[2], defs[0].v[3]};
+      defs[0].comment = std::string("rgb = KAmb LAmb, ") + defs[0].comment;
+      if (!per_pixel) {  // B' moves to c3: c1 and c2 are the seed's LDiff and LSpec
+        defs[1].reg = 3;
+        regs.c_b = "c3";
+      }
+      defs.push_back({1, {o.diffuse[0], o.diffuse[1], o.diffuse[2], 0}, "LDiff"});
+      defs.push_back({2, {o.specular[0], o.specular[1], o.specular[2], 0}, "LSpec"});
+      regs.t = h;
+      regs.x = h + ".a";
+      regs.a_tex = n;
+      Alone(&slots, {{fmt::format("dp3_sat {}, {}_bx2, v1_bx2", h, n),
+                      "N.H in every channel (v1 = 0.5(H+1)); its alpha feeds the chain"}});
+      std::vector<Line> vec = {
+          {fmt::format("dp3_sat {}.rgb, {}_bx2, v0_bx2", acc, n), "N.L (v0 = 0.5(L+1))"},
+          {fmt::format("mul {}.rgb, {}, c1", acc, acc), "LDiff (N.L)"},
+          {fmt::format("mul {}.rgb, {}, {}", acc, acc, tex(1)), "KDiff LDiff (N.L)"},
+          {fmt::format("mul {}.rgb, {}, c2", spec, tex(2)), "KSpec LSpec"}};
+      auto block = Pair(vec, ChainLines(chain, per_pixel, regs));
+      slots.insert(slots.end(), block.begin(), block.end());
+      Alone(&slots, {{fmt::format("mad {}.rgb, {}, {}.a, {}", acc, spec, h, acc),
+                      "+ KSpec LSpec (N.H)^n"}});
+      slots.push_back({Line{fmt::format("add r0.rgb, {}, c0", acc), "+ KAmb LAmb"},
+                       Line{fmt::format("mov r0.a, {}.a", h), "(N.H)^n, for inspection"}});
+      break;
+    }
+    case ShaderUse::kSpot: {
+      sample(0, per_pixel ? "normal map (rgb, 0.5(N+1)) and A' (alpha)" : "normal map (rgb)");
+      double len = std::sqrt(o.spot_axis[0] * o.spot_axis[0] + o.spot_axis[1] * o.spot_axis[1] +
+                             o.spot_axis[2] * o.spot_axis[2]);
+      if (!(len > 0) || !std::isfinite(len)) {
+        Error(diags, "T042", "expected a non-zero spot axis, found (0, 0, 0)");
+        return std::nullopt;
+      }
+      const std::string cone = v14 ? "r4" : "r0", diff = v14 ? "r5" : "r1";
+      defs.push_back({2, {o.light[0], o.light[1], o.light[2], 0}, "light colour"});
+      defs.push_back({3,
+                      {o.spot_axis[0] / len, o.spot_axis[1] / len, o.spot_axis[2] / len, 0},
+                      "spot axis, surface-to-light direction (normalized)"});
+      regs.t = cone;
+      regs.x = cone + ".a";
+      regs.a_tex = tex(0);
+      Alone(&slots, {{fmt::format("dp3_sat {}, v0_bx2, c3", cone),
+                      "cos(angle to the axis) in every channel (v0 = 0.5(L+1))"}});
+      std::vector<Line> vec = {{fmt::format("dp3_sat {}.rgb, {}_bx2, v0_bx2", diff, tex(0)), "N.L"},
+                               {fmt::format("mul {}.rgb, {}, c2", diff, diff), "light N.L"}};
+      auto block = Pair(vec, ChainLines(chain, per_pixel, regs));
+      slots.insert(slots.end(), block.begin(), block.end());
+      if (v14)
+        slots.push_back({Line{fmt::format("mul r0.rgb, {}, {}.a", diff, cone), "times the falloff"},
+                         Line{fmt::format("mov r0.a, {}.a", cone), "the falloff"}});
+      else
+        Alone(&slots, {{fmt::format("mul r0.rgb, {}, {}.a", diff, cone), "times the falloff"}});
+      break;
+    }
+  }
+
+  g.arithmetic_slots = static_cast<int>(slots.size());
+  g.texture_stages = static_cast<int>(tex_lines.size());
+  const int stage_limit = v14 ? 6 : 4;
+  if (g.arithmetic_slots > 8 || g.texture_stages > stage_limit) {
+    Error(
+        diags, "T041",
+        fmt::format("expected at most 8 arithmetic slots and {} texture stages "
+                    "(ps1x-reference.md 1), found {} and {} for --use {} with m = {}",
+                    stage_limit, g.arithmetic_slots, g.texture_stages, ShaderUseName(o.use), o.m));
+    return std::nullopt;
+  }
+
+  // Text.
+  std::string t;
+  t += fmt::format("; Generated by `ps1x pow shader`: {}\n", InfoOf(o.use).summary);
+  t += fmt::format(
+      "; x^n ~= max(A x + B, 0)^m with m = {}, chain {} (K = 2^{:g}, K^(-1/m) = {:.6f}),"
+      " MaxN = {:.3f}\n",
+      o.m, ChainText(chain), maxn->log2_k, maxn->k_inv_root, maxn->max_n);
+  if (fit)
+    t += fmt::format(
+        "; n = {:g}: A = {:.6f}, B = {:.6f}, k = {:.6f}, fit error {:.6f} "
+        "(exact arithmetic)\n",
+        fit->n, fit->a, fit->b, fit->k, fit->max_error);
+  else
+    t += fmt::format(
+        "; per-pixel n in [{:g}, {:g}] (A' from a texture alpha); worst fit error "
+        "{:.6f}\n",
+        o.n_min > 0 ? o.n_min : o.m, o.n_max > 0 ? o.n_max : maxn->max_n, g.fit_error);
+  t += fmt::format("; profile {}: max error on the 256 8-bit inputs x, float-fit constants {:.6f}",
+                   p.name, g.float_fit_quantized_error);
+  if (o.optimize) t += fmt::format(", optimized constants {:.6f}", g.quantized_error);
+  t += per_pixel ? " (worst over n)\n" : "\n";
+  for (const auto& note : notes) t += "; " + note + "\n";
+  t += fmt::format("ps.1.{}\n", g.version % 10);
+  for (const auto& d : defs)
+    t += fmt::format("{:<44}; {}\n",
+                     fmt::format("def c{}, {}, {}, {}, {}", d.reg, Num(d.v[0]), Num(d.v[1]),
+                                 Num(d.v[2]), Num(d.v[3])),
+                     d.comment);
+  for (const auto& l : tex_lines) t += fmt::format("{:<44}; {}\n", l.code, l.comment);
+  for (const auto& s : slots) {
+    if (s.vec) t += fmt::format("{:<44}; {}\n", s.vec->code, s.vec->comment);
+    if (s.alpha)
+      t += fmt::format("{:<44}; {}\n", (s.vec ? "+ " : "") + s.alpha->code, s.alpha->comment);
+  }
+  g.text = t;
+  return g;
+}
+
+}  // namespace ps1x::power
