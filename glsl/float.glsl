@@ -1,0 +1,61 @@
+// The `float` profile (docs/arithmetic.md "Float profile", grid_denominator 0): the same order
+// of operations on real values in 32-bit float: modifiers as written in ps1x-reference.md 6.3
+// (no NV clamps), the operation (4), the shift, _sat (6.2); no rounding and no range clamp.
+// The write mask is ps_write_mask(vec4, vec4, bvec4) of result.glsl.
+//
+// Caution (design.md pitfall 3): a compiler may contract a * b + c into a fused multiply-add
+// or reorder sums, so this profile is bit-identical between engines only where the compiled
+// code agrees; the quantized profiles are immune.
+
+vec4 ps_fsource(vec4 x, bool invert, bool bias, bool bx2, bool x2, bool negate) {
+  if (invert) x = 1.0 - x;
+  if (bias) x = x - 0.5;
+  if (bx2) x = 2.0 * (x - 0.5);
+  if (x2) x = 2.0 * x;
+  if (negate) x = -x;
+  return x;
+}
+
+vec4 ps_fop_mov(vec4 s0) { return s0; }
+vec4 ps_fop_add(vec4 s0, vec4 s1) { return s0 + s1; }
+vec4 ps_fop_sub(vec4 s0, vec4 s1) { return s0 - s1; }
+vec4 ps_fop_mul(vec4 s0, vec4 s1) { return s0 * s1; }
+vec4 ps_fop_mad(vec4 s0, vec4 s1, vec4 s2) { return s0 * s1 + s2; }
+vec4 ps_fop_lrp(vec4 s0, vec4 s1, vec4 s2) { return s0 * s1 + (1.0 - s0) * s2; }
+// Summed left to right like src/reference/arith.cpp, not with dot() (whose order is the
+// compiler's).
+vec4 ps_fop_dp3(vec4 s0, vec4 s1) { return vec4(s0.r * s1.r + s0.g * s1.g + s0.b * s1.b); }
+vec4 ps_fop_dp4(vec4 s0, vec4 s1) {
+  return vec4(s0.r * s1.r + s0.g * s1.g + s0.b * s1.b + s0.a * s1.a);
+}
+
+// Per component c ? x : y, selected (a blend s2 + (s1 - s2) c would round).
+vec4 ps_fselect(bvec4 c, vec4 x, vec4 y) {
+  vec4 r = y;
+  for (int i = 0; i < 4; ++i) {
+    if (c[i]) r[i] = x[i];
+  }
+  return r;
+}
+
+vec4 ps_fop_cnd(vec4 s0, vec4 s1, vec4 s2) {
+  return ps_fselect(greaterThan(s0, vec4(0.5)), s1, s2);
+}
+
+vec4 ps_fop_cmp(vec4 s0, vec4 s1, vec4 s2) {
+  return ps_fselect(greaterThanEqual(s0, vec4(0.0)), s1, s2);
+}
+
+// m = (M00, M01, M10, M11) as reals.
+vec4 ps_fop_bem(vec4 s0, vec4 s1, vec4 m) {
+  return vec4(s0.r + m.x * s1.r + m.z * s1.g, s0.g + m.y * s1.r + m.w * s1.g, s0.b, s0.a);
+}
+
+// Shift (multiply by up = 1, 2, 4, 8, divide by down = 1, 2, 4, 8: exact powers of two), then
+// _sat to [0, 1].
+vec4 ps_fresult(vec4 x, float up, float down, bool sat, out ivec4 saturated) {
+  x = x * up / down;
+  vec4 clamped = clamp(x, 0.0, 1.0);
+  saturated = sat ? ivec4(notEqual(clamped, x)) : ivec4(0);
+  return sat ? clamped : x;
+}

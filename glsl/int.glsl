@@ -1,0 +1,36 @@
+// Exact integer tools for the quantized helpers (docs/arithmetic.md, design.md decision 2).
+//
+// A register count is an integer held in a float texel; inside a shader it is an `int`.
+// GLSL 1.20 only promises 16-bit ints, but every GL stack ps1x runs on (Mesa with native
+// integers, GPU drivers) has two's-complement 32-bit ints; src/gl/int_exactness_test.cpp proves
+// it on the running stack with products and quotients past 2^24, where a float-emulated int
+// would round. GLSL 1.20 has no integer min/max/mix/%, so the few needed are written here.
+
+// floor(n / d) for d > 0 and any sign of n, exactly. GLSL 1.20 leaves the rounding of a
+// negative quotient open, so the quotient is corrected by comparing q d with n.
+int ps_floor_div(int n, int d) {
+  int q = n / d;
+  if (q * d > n) q -= 1;
+  if ((q + 1) * d <= n) q += 1;
+  return q;
+}
+
+ivec4 ps_floor_div(ivec4 n, int d) {
+  ivec4 q = n / d;
+  q -= ivec4(greaterThan(q * d, n));
+  q += ivec4(lessThanEqual((q + 1) * d, n));
+  return q;
+}
+
+// Per component: c ? x : y. Operands stay below 2^20 in magnitude, so (x - y) is exact.
+ivec4 ps_select(bvec4 c, ivec4 x, ivec4 y) {
+  return y + (x - y) * ivec4(c);
+}
+
+ivec4 ps_imax(ivec4 x, ivec4 y) {
+  return ps_select(greaterThan(x, y), x, y);
+}
+
+ivec4 ps_imin(ivec4 x, ivec4 y) {
+  return ps_select(lessThan(x, y), x, y);
+}

@@ -1,0 +1,28 @@
+# Embeds the hand-written GLSL of glsl/ into a C++ header so that the binary is relocatable
+# (style.md rule 6: static GLSL lives in glsl/, not in C++ strings).
+# Run as: cmake -DOUT=<header> -DFILES="a.glsl;b.frag" -DROOT=<glsl dir> -P embed_glsl.cmake
+set(_body "// Generated from glsl/ by src/gl/embed_glsl.cmake. Do not edit.\n#pragma once\n\n")
+string(APPEND _body "#include <string_view>\n\nnamespace ps1x::gl::embedded {\n\n")
+string(APPEND _body "struct GlslFile {\n  std::string_view name;\n  std::string_view text;\n};\n\n")
+set(_table "")
+set(_i 0)
+foreach(_f ${FILES})
+  file(READ ${_f} _text)
+  file(RELATIVE_PATH _name ${ROOT} ${_f})
+  string(FIND "${_text}" ")ps1x_glsl\"" _clash)
+  if(NOT _clash EQUAL -1)
+    message(FATAL_ERROR "${_f} contains the raw-string delimiter")
+  endif()
+  string(APPEND _body "inline constexpr char kFile${_i}[] = R\"ps1x_glsl(${_text})ps1x_glsl\";\n")
+  string(APPEND _table "    {\"${_name}\", kFile${_i}},\n")
+  math(EXPR _i "${_i} + 1")
+endforeach()
+string(APPEND _body "\ninline constexpr GlslFile kFiles[] = {\n${_table}};\n\n}  // namespace ps1x::gl::embedded\n")
+# Write only when changed, so that an unchanged glsl/ does not rebuild everything.
+if(EXISTS ${OUT})
+  file(READ ${OUT} _old)
+  if(_old STREQUAL _body)
+    return()
+  endif()
+endif()
+file(WRITE ${OUT} "${_body}")
