@@ -1,5 +1,5 @@
 set(_scene_deps ps1x_common ps1x_asm ps1x_profile glm::glm nlohmann_json::nlohmann_json fmt::fmt)
-foreach(m validate reference power image)
+foreach(m validate reference power image engine)
   if(TARGET ps1x_${m})
     list(APPEND _scene_deps ps1x_${m})
   endif()

@@ -1,0 +1,68 @@
+// The engines behind one interface (issue 4): the CPU reference interpreter, the multipass GL
+// engine (one quantizing pass per stage) and the fused GL engine (one pass), all bit-identical.
+// A Session owns what is expensive to make - the GL context and its program cache - so that a
+// scene with many objects, a golden run or a benchmark makes them once.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "asm/program.h"
+#include "common/inputs.h"
+#include "profile/profile.h"
+#include "reference/interpreter.h"
+#include "reference/run_result.h"
+#include "validate/plan.h"
+
+namespace ps1x::engine {
+
+enum class EngineKind { kReference, kMultipass, kFused };
+enum class BackendKind { kOsMesa, kEgl };
+
+std::string_view EngineName(EngineKind e);  // "reference", "multipass", "fused"
+std::optional<EngineKind> ParseEngine(std::string_view name);
+std::string_view BackendName(BackendKind b);  // "osmesa", "egl"
+std::optional<BackendKind> ParseBackend(std::string_view name);
+
+struct RunRequest {
+  const Program* program = nullptr;
+  const Plan* plan = nullptr;
+  const Profile* profile = nullptr;
+  const ShaderInputs* inputs = nullptr;
+  ReferenceOptions options;  // trace pixel (reference only), keep stage images
+};
+
+struct RunOutput {
+  RunResult result;
+  std::optional<PixelTrace> trace;
+  Diagnostics diagnostics;
+  double milliseconds = 0;          // wall time of the run, program compiles included
+  double compile_milliseconds = 0;  // GL engines: time spent compiling programs in this run
+  int programs_compiled = 0;        // GL engines: cache misses in this run
+};
+
+class Session {
+ public:
+  explicit Session(BackendKind backend);
+  ~Session();
+  Session(const Session&) = delete;
+  Session& operator=(const Session&) = delete;
+
+  BackendKind backend() const { return m_backend; }
+  // Runs one shader. nullopt and a one-line reason when the engine cannot run here (the GL
+  // backend or an extension is missing, a stage cannot be emitted).
+  std::optional<RunOutput> Run(EngineKind engine, const RunRequest& request, std::string* reason);
+  // "Mesa 22.3.6 llvmpipe (LLVM 15, 256 bits)": what rendered, for provenance; empty before
+  // the first GL run.
+  std::string RendererDescription() const;
+
+  struct Impl;  // the GL state, defined where the GL engines are
+
+ private:
+  BackendKind m_backend;
+  std::unique_ptr<Impl> m_impl;
+};
+
+}  // namespace ps1x::engine

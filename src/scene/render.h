@@ -1,0 +1,53 @@
+// Renders a scene (issue 6): build the per-object jobs, run each through one engine session,
+// compose the final image. Shared by `ps1x render`, golden cases and the benchmark.
+#pragma once
+
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "engine/engine.h"
+#include "scene/build.h"
+#include "scene/scene.h"
+
+namespace ps1x::scene {
+
+struct RenderOptions {
+  BuildOptions build;
+  engine::EngineKind engine = engine::EngineKind::kMultipass;
+  bool keep_stage_images = false;  // for --dump
+  // Called before each object runs: (index among jobs, job count, object name).
+  std::function<void(size_t, size_t, const std::string&)> progress;
+};
+
+struct SceneRender {
+  SceneJobs jobs;
+  std::vector<engine::RunOutput> outputs;  // parallel to jobs.jobs
+  std::vector<glm::vec4> image;            // composed final colour (reals), row-major
+  double milliseconds = 0;                 // all engine runs
+};
+
+// Diagnostics from building, plus one S120 error naming the object when an engine cannot run.
+std::optional<SceneRender> RenderScene(const Scene& scene, const RenderOptions& options,
+                                       engine::Session& session, Diagnostics* diags);
+
+// Banding measure (issue 6), inside one object's highlight: the pixels whose exact colour's
+// brightest channel is within `highlight_fraction` of the object's exact peak. Banding is a
+// smooth gradient broken into flat bands with jumps between them, so it is measured against the
+// exact image over the same pixels, in 8-bit levels of the red, green and blue channels:
+// - distinct levels rendered vs exact (banded output has fewer);
+// - the largest excess step: max over horizontally or vertically adjacent highlight pixels of
+//   |step rendered - step exact| (a smooth gradient has small steps in both images; a band
+//   edge is a jump the exact image does not have; a wrinkled normal map's real jumps are in both).
+struct Banding {
+  int64_t highlight_pixels = 0;
+  int distinct_levels = 0;        // rendered, in the highlight
+  int distinct_levels_exact = 0;  // exact, same pixels
+  int largest_excess_step = 0;
+  double mean_excess_step = 0;    // over adjacent pairs in the highlight
+};
+Banding MeasureBanding(const SceneJobs& jobs, int object, const std::vector<glm::vec4>& image,
+                       const std::vector<glm::vec4>& exact, float highlight_threshold = 0.1f);
+
+}  // namespace ps1x::scene
