@@ -161,6 +161,8 @@ int Run(const RenderFlags& f) {
   json files = json::object();
   if (!f.output.empty()) {
     bool exr = fs::path(f.output).extension() == ".exr";
+    std::error_code ec;
+    if (fs::path(f.output).has_parent_path()) fs::create_directories(fs::path(f.output).parent_path(), ec);
     std::string why = WriteImage(f.output, ToImage(render->image, w, h, exr ? 4 : 3),
                                  exr ? PixelType::kFloat : PixelType::kUint8);
     if (!why.empty()) return UsageError(fmt::format("-o: {}", why));
