@@ -29,7 +29,10 @@ FormatBytes BytesFor(TexelFormat format) {
   return IsSigned(format) ? FormatBytes{-128, 127, -128} : FormatBytes{0, 255, 0};
 }
 
-uint8_t ToByte(int v) { return static_cast<uint8_t>(v & 0xff); }  // two's complement for signed
+// Signed values are stored as their two's-complement byte (common/inputs.h Texture::texels).
+uint8_t ToByte(int v) {
+  return static_cast<uint8_t>(v & 0xff);
+}
 
 Texture MakeTexture(int width, int height, TexelFormat format, std::string label) {
   Texture t;
@@ -128,7 +131,8 @@ bool IsProceduralSpec(std::string_view spec) {
 std::optional<Texture> MakeProceduralTexture(std::string_view spec, TexelFormat format,
                                              std::string* reason) {
   auto fail = [&](std::string_view expected) -> std::optional<Texture> {
-    *reason = std::string("expected ") + std::string(expected) + ", found '" + std::string(spec) + "'";
+    *reason =
+        std::string("expected ") + std::string(expected) + ", found '" + std::string(spec) + "'";
     return std::nullopt;
   };
   if (spec == kRampName) return MakeRampTexture(format);

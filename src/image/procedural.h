@@ -13,11 +13,10 @@
 //   checker:SIZE   -128 on the even squares, 127 on the odd ones; alpha 127
 #pragma once
 
+#include <glm/vec4.hpp>
 #include <optional>
 #include <string>
 #include <string_view>
-
-#include <glm/vec4.hpp>
 
 #include "common/inputs.h"
 

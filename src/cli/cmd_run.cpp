@@ -1,0 +1,511 @@
+// `ps1x run SHADER.psh ...`: one shader on a full-screen quad, the input contract every engine
+// shares (issue 3; flags and defaults in cli/run_options.h, README "ps1x run").
+// Flow: read -> Parse -> Validate (diagnostics as `ps1x check` prints them, exit 1) -> MakePlan ->
+// the engine (one dispatch table, kEngineTable) -> -o image, --dump, --trace, --json summary.
+// Exit codes: 0 ran; 1 invalid shader; 2 bad flag, unreadable input, engine not in this build.
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <numeric>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "asm/parser.h"
+#include "asm/printer.h"
+#include "cli/commands.h"
+#include "cli/run_options.h"
+#include "common/atomic_file.h"
+#include "image/contact_sheet.h"
+#include "image/image_io.h"
+#include "image/register_dump.h"
+#include "profile/profile.h"
+#include "reference/interpreter.h"
+#include "validate/plan.h"
+#include "validate/validate.h"
+
+namespace ps1x::cli {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+// ---------------------------------------------------------------------------------------------
+// Engines: one table row per engine name (run_options.h Engine). A null `run` means the engine
+// is not in this build; the GL engines of issue 4 plug in here.
+
+struct EngineRequest {
+  const Program& program;
+  const Plan& plan;
+  const Profile& profile;
+  const ShaderInputs& inputs;
+  const RunOptions& options;
+};
+
+struct EngineOutput {
+  RunResult result;
+  std::optional<PixelTrace> trace;
+  Diagnostics diagnostics;  // warnings
+};
+
+// Returns nullopt and a one-line reason when the engine cannot run (missing backend, ...).
+using EngineFn = std::optional<EngineOutput> (*)(const EngineRequest&, std::string* reason);
+
+std::optional<EngineOutput> RunReferenceEngine(const EngineRequest& r, std::string* /*reason*/) {
+  ReferenceOptions ro;
+  ro.trace_pixel = r.options.trace;
+  ro.keep_stage_images = !r.options.dump.empty();  // per-stage images only when dumped
+  ReferenceOutput out = RunReference(r.program, r.plan, r.profile, r.inputs, ro);
+  return EngineOutput{std::move(out.result), std::move(out.trace), std::move(out.diagnostics)};
+}
+
+struct EngineEntry {
+  Engine engine;
+  EngineFn run;
+};
+constexpr EngineEntry kEngineTable[] = {
+    {Engine::kReference, RunReferenceEngine},  // CPU oracle (src/reference)
+    {Engine::kMultipass, nullptr},             // issue 4: one GL pass per stage
+    {Engine::kFused, nullptr},                 // issue 4: one GL pass for the shader
+};
+
+EngineFn FindEngine(Engine e) {
+  for (const EngineEntry& row : kEngineTable)
+    if (row.engine == e) return row.run;
+  return nullptr;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Values: counts -> reals -> the 8-bit render target.
+
+// Real value of a register component: count / D on a grid, the raw float under `float` (D = 0).
+double RealOf(double count, int denominator) {
+  return denominator > 0 ? count / denominator : count;
+}
+
+std::string MaskLetters(uint8_t mask) {
+  static constexpr char kLetters[] = "rgba";
+  std::string s;
+  for (int c = 0; c < 4; ++c)
+    if (mask & (1u << c)) s += kLetters[c];
+  return s;
+}
+
+template <typename T>
+json Vec(const std::array<T, 4>& v) {
+  json out = json::array();
+  for (const T& x : v) out.push_back(x);
+  return out;
+}
+
+// Grid counts are integers held in doubles: print them as integers (128, not 128.0); half
+// counts (after modifiers) and reals stay numbers with a fraction.
+json Vec(const std::array<double, 4>& v) {
+  json out = json::array();
+  for (double x : v) {
+    if (std::isfinite(x) && std::fabs(x) < 9.0e15 && x == std::floor(x))
+      out.push_back(static_cast<int64_t>(x));
+    else
+      out.push_back(x);
+  }
+  return out;
+}
+
+std::array<double, 4> Reals(const std::array<double, 4>& counts, int denominator) {
+  std::array<double, 4> out{};
+  for (size_t c = 0; c < 4; ++c) out[c] = RealOf(counts[c], denominator);
+  return out;
+}
+
+int64_t Sum(const std::array<int64_t, 4>& v) {
+  return std::accumulate(v.begin(), v.end(), int64_t{0});
+}
+
+json CountsJson(const ChannelCounts& c) {
+  return json{{"clipped", Vec(c.clipped)},
+              {"saturated", Vec(c.saturated)},
+              {"clipped_total", Sum(c.clipped)},
+              {"saturated_total", Sum(c.saturated)}};
+}
+
+std::string VersionText(const Version& v) {
+  return fmt::format("ps.{}.{}", v.major, v.minor);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Which per-pixel planes the shader reads: every v# and t# it names (a 1.1-1.3 texture
+// instruction's t# destination stands for its coordinate set TC(#)).
+
+void PlaneMasks(const Program& p, unsigned* colors, unsigned* texcoords) {
+  *colors = 0;
+  *texcoords = 0;
+  auto note = [&](const Register& r) {
+    if (r.file == RegFile::kColor && r.index >= 0 && r.index < kMaxColors) *colors |= 1u << r.index;
+    if (r.file == RegFile::kTexture && r.index >= 0 && r.index < kMaxTextureStages)
+      *texcoords |= 1u << r.index;
+  };
+  for (const Instruction& ins : p.instructions) {
+    if (ins.dst) note(ins.dst->reg);
+    for (const Source& s : ins.srcs) note(s.reg);
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// -o: the final r0.
+
+std::string WriteOutput(const std::string& path, const RunResult& run, const Profile& profile) {
+  std::string lower = path;
+  std::transform(lower.begin(), lower.end(), lower.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  const bool exr = lower.size() >= 4 && lower.compare(lower.size() - 4, 4, ".exr") == 0;
+  FloatImage img;
+  img.width = run.width;
+  img.height = run.height;
+  img.channels = 4;
+  img.pixels.resize(static_cast<size_t>(run.width) * static_cast<size_t>(run.height) * 4);
+  const int d = run.grid_denominator;
+  for (size_t i = 0; i < run.r0.values.size() && 4 * i < img.pixels.size(); ++i) {
+    for (int c = 0; c < 4; ++c) {
+      double count = run.r0.values[i][c];
+      // EXR: the register's real value (count / D as one float32 division). PNG/TIFF: the byte
+      // an 8-bit target holds (RegisterToUnorm8, the rule the trace's final_8bit uses), stored as
+      // byte/255 so that the writer's rounding gives it back exactly.
+      img.pixels[4 * i + static_cast<size_t>(c)] =
+          exr ? (d > 0 ? static_cast<float>(count) / static_cast<float>(d)
+                       : static_cast<float>(count))
+              : static_cast<float>(RegisterToUnorm8(count, profile)) / 255.0f;
+    }
+  }
+  return WriteImage(path, img, exr ? PixelType::kFloat : PixelType::kUint8);
+}
+
+// ---------------------------------------------------------------------------------------------
+// --dump DIR: every stage's written registers (EXR exact + PNG preview) and manifest.json.
+
+std::string WriteDump(const std::string& dir, const Program& program, const Profile& profile,
+                      const RunOptions& o, const RunResult& run, json* manifest_out) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) return fmt::format("cannot create '{}': {}", dir, ec.message());
+  json stages = json::array();
+  std::vector<SheetTile> tiles;
+  auto dump_register = [&](const RegisterImage& ri, const std::string& stem,
+                           const std::string& label, json* files) -> std::string {
+    RegisterPlane plane = MakeRegisterPlane(RegisterName(ri.reg), ri.width, ri.height, ri.mask,
+                                            run.grid_denominator, ri.values);
+    PreviewMapping mapping = ChoosePreviewMapping(plane);
+    const std::string exr = stem + ".exr", png = stem + ".png";
+    std::string why = WriteRegisterExr((fs::path(dir) / exr).string(), plane, true);
+    if (why.empty()) why = WritePreviewPng((fs::path(dir) / png).string(), plane, mapping);
+    if (!why.empty()) return why;
+    tiles.push_back(SheetTile{label, PreviewImage(plane, mapping)});
+    std::array<double, 4> lo{}, hi{};
+    lo.fill(0);
+    hi.fill(0);
+    for (size_t c = 0; c < 4; ++c) {
+      bool first = true;
+      for (const glm::vec4& v : ri.values) {
+        double x = RealOf(v[static_cast<glm::length_t>(c)], run.grid_denominator);
+        if (first || x < lo[c]) lo[c] = x;
+        if (first || x > hi[c]) hi[c] = x;
+        first = false;
+      }
+    }
+    json channel_min = json::array(), channel_max = json::array();
+    for (size_t c = 0; c < 4; ++c) {
+      bool on = ri.mask & (1u << c);
+      channel_min.push_back(on ? json(lo[c]) : json(nullptr));
+      channel_max.push_back(on ? json(hi[c]) : json(nullptr));
+    }
+    files->push_back(json{{"register", RegisterName(ri.reg)},
+                          {"mask", MaskLetters(ri.mask)},
+                          {"exr", exr},
+                          {"png", png},
+                          {"preview", PreviewMappingJson(mapping)},
+                          {"min", channel_min},
+                          {"max", channel_max}});
+    return {};
+  };
+  for (const StageResult& s : run.stages) {
+    json files = json::array(), text = json::array();
+    for (int i : s.instructions) text.push_back(program.instructions[static_cast<size_t>(i)].text);
+    for (const RegisterImage& ri : s.written) {
+      std::string label = fmt::format("stage {} {}: {}", s.stage, RegisterName(ri.reg),
+                                      text.empty() ? std::string() : text[0].get<std::string>());
+      std::string why = dump_register(
+          ri, fmt::format("stage{:02d}_{}", s.stage, RegisterName(ri.reg)), label, &files);
+      if (!why.empty()) return why;
+    }
+    json row{{"stage", s.stage},
+             {"instructions", s.instructions},
+             {"text", text},
+             {"registers", files},
+             {"milliseconds", s.milliseconds}};
+    row.update(CountsJson(s.counts));
+    stages.push_back(row);
+  }
+  json final_files = json::array();
+  std::string why = dump_register(run.r0, "final_r0", "final r0", &final_files);
+  if (!why.empty()) return why;
+  why = WriteContactSheet((fs::path(dir) / "contact_sheet.png").string(), tiles, SheetOptions{});
+  if (!why.empty()) return why;
+  json manifest{{"shader", o.shader},
+                {"version", VersionText(program.version)},
+                {"profile", profile.name},
+                {"grid_denominator", run.grid_denominator},
+                {"engine", EngineName(o.engine)},
+                {"width", run.width},
+                {"height", run.height},
+                {"stages", stages},
+                {"final", final_files[0]},
+                {"contact_sheet", "contact_sheet.png"},
+                {"totals", CountsJson(run.totals)}};
+  why = WriteFileAtomic((fs::path(dir) / "manifest.json").string(), manifest.dump(2) + "\n");
+  if (!why.empty()) return why;
+  *manifest_out = manifest;
+  return {};
+}
+
+// ---------------------------------------------------------------------------------------------
+// --trace X,Y
+
+json TraceJson(const PixelTrace& t, int d) {
+  json stages = json::array();
+  for (const TraceStage& s : t.stages) {
+    json instructions = json::array();
+    for (const TraceInstruction& ins : s.instructions) {
+      json sources = json::array();
+      for (const TraceSource& src : ins.sources) {
+        sources.push_back(json{{"text", src.text},
+                               {"counts", Vec(src.raw)},
+                               {"real", Vec(Reals(src.raw, d))},
+                               {"modified_counts", Vec(src.modified)},
+                               {"modified_real", Vec(Reals(src.modified, d))}});
+      }
+      json address = json::array();
+      for (const TraceValue& a : ins.address)
+        address.push_back(json{{"name", a.name}, {"value", Vec(a.value)}});
+      instructions.push_back(json{{"instruction", ins.instruction},
+                                  {"text", ins.text},
+                                  {"sources", sources},
+                                  {"exact_counts", Vec(ins.exact)},
+                                  {"exact_real", Vec(Reals(ins.exact, d))},
+                                  {"counts", Vec(ins.result)},
+                                  {"real", Vec(Reals(ins.result, d))},
+                                  {"written", MaskLetters(ins.written)},
+                                  {"saturated", MaskLetters(ins.saturated)},
+                                  {"clipped", MaskLetters(ins.clipped)},
+                                  {"address", address},
+                                  {"killed", ins.killed}});
+    }
+    stages.push_back(json{{"stage", s.stage}, {"instructions", instructions}});
+  }
+  return json{{"x", t.x},
+              {"y", t.y},
+              {"covered", t.covered},
+              {"killed", t.killed},
+              {"stages", stages},
+              {"final", json{{"counts", Vec(t.final_counts)},
+                             {"real", Vec(t.final_real)},
+                             {"8bit", Vec(t.final_8bit)}}}};
+}
+
+std::string Row(const std::string& label, const std::array<double, 4>& counts, int d,
+                uint8_t mask = kMaskAll) {
+  std::string out = fmt::format("    {:<22}", label);
+  for (size_t c = 0; c < 4; ++c)
+    out += (mask & (1u << c)) ? fmt::format(" {:>9.6g}", counts[c]) : fmt::format(" {:>9}", "-");
+  if (d > 0) {
+    out += "  =";
+    for (size_t c = 0; c < 4; ++c)
+      out += (mask & (1u << c)) ? fmt::format(" {:>10.6f}", counts[c] / d)
+                                : fmt::format(" {:>10}", "-");
+  }
+  return out + "\n";
+}
+
+std::string TraceText(const PixelTrace& t, const Program& program, const Profile& profile,
+                      int width, int height) {
+  const int d = profile.IsFloat() ? 0 : profile.grid_denominator;
+  std::string out =
+      fmt::format("trace pixel ({}, {}) of {}x{}: u = {:.6g}, v = {:.6g}; profile {}, ", t.x, t.y,
+                  width, height, (t.x + 0.5) / width, (t.y + 0.5) / height, profile.name);
+  out += d > 0 ? fmt::format("grid 1/{}, range [{}, {}] counts\n", d, profile.range_min,
+                             profile.range_max)
+               : std::string("float (values are reals)\n");
+  out += fmt::format("    {:<22} {:>9} {:>9} {:>9} {:>9}{}\n", "", "r", "g", "b", "a",
+                     d > 0 ? "  = reals (count / " + std::to_string(d) + ")" : "");
+  if (!t.covered) out += "  pixel not covered: r0 is the background\n";
+  for (const TraceStage& s : t.stages) {
+    for (const TraceInstruction& ins : s.instructions) {
+      out += fmt::format("  stage {}: {}\n", s.stage, ins.text);
+      for (const TraceSource& src : ins.sources) {
+        out += Row(src.text, src.raw, d);
+        out += Row("  after modifiers", src.modified, d);
+      }
+      // Texture addressing runs in float on reals (ps1x-reference.md 7.1): printed as is.
+      for (const TraceValue& a : ins.address) out += Row(a.name + " (float)", a.value, 0);
+      if (ins.killed) out += "    texkill: pixel discarded\n";
+      out += Row("exact result", ins.exact, d);
+      const Instruction& asm_ins = program.instructions[static_cast<size_t>(ins.instruction)];
+      std::string dst = asm_ins.dst ? RegisterName(asm_ins.dst->reg) : std::string("(none)");
+      out += Row(fmt::format("-> {}.{}", dst, MaskLetters(ins.written)), ins.result, d,
+                 ins.written != 0 ? ins.written : uint8_t{kMaskAll});
+      if (ins.saturated || ins.clipped)
+        out += fmt::format("    {:<22} saturated: {}  clipped: {}\n", "",
+                           ins.saturated ? MaskLetters(ins.saturated) : "-",
+                           ins.clipped ? MaskLetters(ins.clipped) : "-");
+    }
+  }
+  if (t.killed) out += "  pixel killed by texkill\n";
+  out += Row("final r0", t.final_counts, d);
+  out += fmt::format("    {:<22} {:>9} {:>9} {:>9} {:>9}\n", "8-bit target", t.final_8bit[0],
+                     t.final_8bit[1], t.final_8bit[2], t.final_8bit[3]);
+  return out;
+}
+
+// ---------------------------------------------------------------------------------------------
+
+int RunCommand(const RunFlags& flags) {
+  RunOptions o;
+  std::string error = ParseRunFlags(flags, &o);
+  if (!error.empty()) return UsageError(error);
+
+  // A named profile is a flag value: check it before the shader (usage errors come first).
+  std::optional<Profile> profile;
+  if (!o.profile.empty()) {
+    Diagnostics pd;
+    profile = ResolveProfile(o.profile, &pd);
+    if (!profile) {
+      // One line, as `ps1x check` reports an unusable profile.
+      std::string why = pd.empty()           ? fmt::format("cannot use '{}'", o.profile)
+                        : pd[0].file.empty() ? pd[0].message
+                                             : FormatDiagnostic(pd[0]);
+      return UsageError("--profile: " + why);
+    }
+  }
+
+  std::string text, reason;
+  if (!ReadFileLimited(o.shader, kMaxShaderBytes, &text, &reason)) return UsageError(reason);
+  ParseResult parsed = Parse(text, o.shader);
+  if (!parsed.program || HasErrors(parsed.diagnostics)) {
+    for (const Diagnostic& d : parsed.diagnostics)
+      // P000: the text is not a shader (binary, not UTF-8): do not echo its bytes.
+      fmt::print(stderr, "{}\n",
+                 d.code == "P000" ? FormatDiagnostic(d) : FormatDiagnostic(d, text));
+    return kExitCheckFailed;
+  }
+  const Program& program = *parsed.program;
+  if (!profile) profile = DefaultProfileFor(program.version.Number());
+
+  ValidationResult validation = Validate(program, &*profile);
+  Diagnostics warnings;
+  for (const Diagnostic& d : parsed.diagnostics) {
+    if (!o.json) fmt::print(stderr, "{}\n", FormatDiagnostic(d, text));
+    warnings.push_back(d);
+  }
+  for (const Diagnostic& d : validation.diagnostics) {
+    if (d.severity == Severity::kError || !o.json)
+      fmt::print(stderr, "{}\n", FormatDiagnostic(d, text));
+    if (d.severity != Severity::kError) warnings.push_back(d);
+  }
+  if (!validation.valid()) return kExitCheckFailed;
+
+  EngineFn engine = FindEngine(o.engine);
+  if (engine == nullptr)
+    return UsageError(
+        fmt::format("--engine: '{}' is not available in this build (available: "
+                    "reference)",
+                    EngineName(o.engine)));
+
+  if (!o.dump.empty() && fs::exists(o.dump) && !o.force)
+    return UsageError(
+        fmt::format("--dump: '{}' already exists (use --force to write into it)", o.dump));
+
+  const Plan plan = MakePlan(program);
+  unsigned color_mask = 0, texcoord_mask = 0;
+  PlaneMasks(program, &color_mask, &texcoord_mask);
+  FillPixelInputs(o, color_mask, texcoord_mask, &o.inputs.pixels);
+
+  EngineRequest request{program, plan, *profile, o.inputs, o};
+  std::optional<EngineOutput> out = engine(request, &reason);
+  if (!out) return UsageError(fmt::format("--engine {}: {}", EngineName(o.engine), reason));
+  for (const Diagnostic& d : out->diagnostics) {
+    if (!o.json) fmt::print(stderr, "{}\n", FormatDiagnostic(d, text));
+    warnings.push_back(d);
+  }
+  const RunResult& run = out->result;
+
+  if (!o.output.empty()) {
+    std::string why = WriteOutput(o.output, run, *profile);
+    if (!why.empty()) return UsageError(fmt::format("-o: {}", why));  // names the file
+  }
+  json manifest;
+  if (!o.dump.empty()) {
+    std::string why = WriteDump(o.dump, program, *profile, o, run, &manifest);
+    if (!why.empty()) return UsageError(fmt::format("--dump: {}", why));
+  }
+
+  if (o.json) {
+    json stages = json::array();
+    for (const StageResult& s : run.stages) {
+      json text_lines = json::array();
+      for (int i : s.instructions)
+        text_lines.push_back(program.instructions[static_cast<size_t>(i)].text);
+      json row{{"stage", s.stage}, {"instructions", s.instructions}, {"text", text_lines}};
+      row.update(CountsJson(s.counts));
+      stages.push_back(row);
+    }
+    int64_t killed = 0;
+    for (uint8_t k : run.killed) killed += k ? 1 : 0;
+    json warning_list = json::array();
+    for (const Diagnostic& d : warnings) warning_list.push_back(FormatDiagnostic(d));
+    json summary{
+        {"shader", o.shader},
+        {"version", VersionText(program.version)},
+        {"profile", profile->name},
+        {"grid_denominator", profile->IsFloat() ? 0 : profile->grid_denominator},
+        {"engine", EngineName(o.engine)},
+        // The GL backend matters only to the GL engines.
+        {"backend", o.engine == Engine::kReference ? json(nullptr) : json(BackendName(o.backend))},
+        {"width", run.width},
+        {"height", run.height},
+        {"size", fmt::format("{}x{}", run.width, run.height)},
+        {"stages_planned", plan.stages.size()},
+        {"stages_run", run.stages.size()},
+        {"stages", stages},
+        {"totals", CountsJson(run.totals)},
+        {"killed_pixels", killed},
+        {"output", o.output.empty() ? json(nullptr) : json(o.output)},
+        {"dump", o.dump.empty() ? json(nullptr) : json(o.dump)},
+        {"warnings", warning_list}};
+    if (out->trace) summary["trace"] = TraceJson(*out->trace, run.grid_denominator);
+    fmt::print("{}\n", summary.dump(2));
+    return kExitOk;
+  }
+  if (out->trace)
+    fmt::print("{}", TraceText(*out->trace, program, *profile, run.width, run.height));
+  fmt::print("{}: {} on {} ({}), {}x{}: {} of {} stages run, {} clipped, {} saturated{}{}\n",
+             o.shader, VersionText(program.version), profile->name, EngineName(o.engine), run.width,
+             run.height, run.stages.size(), plan.stages.size(), Sum(run.totals.clipped),
+             Sum(run.totals.saturated), o.output.empty() ? "" : "; wrote " + o.output,
+             o.dump.empty() ? "" : "; dumped to " + o.dump);
+  return kExitOk;
+}
+
+}  // namespace
+
+void RegisterRunCommand(CLI::App& app, CliState& state) {
+  auto* cmd = app.add_subcommand(
+      "run", "Run one shader on a full-screen quad (inputs: README \"ps1x run\")");
+  auto flags = std::make_shared<RunFlags>();
+  AddRunFlags(cmd, flags.get());
+  cmd->callback([&state, flags] { state.exit_code = RunCommand(*flags); });
+}
+
+}  // namespace ps1x::cli
