@@ -21,6 +21,8 @@
 #include "cli/commands.h"
 #include "cli/run_options.h"
 #include "common/atomic_file.h"
+#include "engine/dump.h"
+#include "engine/engine.h"
 #include "image/contact_sheet.h"
 #include "image/image_io.h"
 #include "image/register_dump.h"
@@ -36,48 +38,31 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 // ---------------------------------------------------------------------------------------------
-// Engines: one table row per engine name (run_options.h Engine). A null `run` means the engine
-// is not in this build; the GL engines of issue 4 plug in here.
+// Engines: run_options.h names them; src/engine runs them (one dispatch point for run, render,
+// golden and bench).
 
-struct EngineRequest {
-  const Program& program;
-  const Plan& plan;
-  const Profile& profile;
-  const ShaderInputs& inputs;
-  const RunOptions& options;
-};
-
-struct EngineOutput {
-  RunResult result;
-  std::optional<PixelTrace> trace;
-  Diagnostics diagnostics;  // warnings
-};
-
-// Returns nullopt and a one-line reason when the engine cannot run (missing backend, ...).
-using EngineFn = std::optional<EngineOutput> (*)(const EngineRequest&, std::string* reason);
-
-std::optional<EngineOutput> RunReferenceEngine(const EngineRequest& r, std::string* /*reason*/) {
-  ReferenceOptions ro;
-  ro.trace_pixel = r.options.trace;
-  ro.keep_stage_images = !r.options.dump.empty();  // per-stage images only when dumped
-  ReferenceOutput out = RunReference(r.program, r.plan, r.profile, r.inputs, ro);
-  return EngineOutput{std::move(out.result), std::move(out.trace), std::move(out.diagnostics)};
-}
-
-struct EngineEntry {
-  Engine engine;
-  EngineFn run;
-};
-constexpr EngineEntry kEngineTable[] = {
-    {Engine::kReference, RunReferenceEngine},  // CPU oracle (src/reference)
-    {Engine::kMultipass, nullptr},             // issue 4: one GL pass per stage
-    {Engine::kFused, nullptr},                 // issue 4: one GL pass for the shader
-};
-
-EngineFn FindEngine(Engine e) {
-  for (const EngineEntry& row : kEngineTable)
-    if (row.engine == e) return row.run;
-  return nullptr;
+std::optional<engine::RunOutput> RunEngine(const RunOptions& o, const Program& program,
+                                           const Plan& plan, const Profile& profile,
+                                           std::string* reason) {
+  engine::EngineKind kind = *engine::ParseEngine(EngineName(o.engine));
+  engine::Session session(*engine::ParseBackend(BackendName(o.backend)));
+  engine::RunRequest request;
+  request.program = &program;
+  request.plan = &plan;
+  request.profile = &profile;
+  request.inputs = &o.inputs;
+  request.options.trace_pixel = o.trace;
+  request.options.keep_stage_images = !o.dump.empty();  // per-stage images only when dumped
+  auto out = session.Run(kind, request, reason);
+  // A trace is the reference interpreter's: for a GL engine, trace the same inputs on the CPU
+  // (the engines are bit-identical, so the trace explains the GL pixels too).
+  if (out && o.trace && !out->trace) {
+    engine::RunRequest tr = request;
+    tr.options.keep_stage_images = false;
+    std::string ignored;
+    if (auto ref = session.Run(engine::EngineKind::kReference, tr, &ignored)) out->trace = ref->trace;
+  }
+  return out;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -182,93 +167,6 @@ std::string WriteOutput(const std::string& path, const RunResult& run, const Pro
     }
   }
   return WriteImage(path, img, exr ? PixelType::kFloat : PixelType::kUint8);
-}
-
-// ---------------------------------------------------------------------------------------------
-// --dump DIR: every stage's written registers (EXR exact + PNG preview) and manifest.json.
-
-std::string WriteDump(const std::string& dir, const Program& program, const Profile& profile,
-                      const RunOptions& o, const RunResult& run, json* manifest_out) {
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec) return fmt::format("cannot create '{}': {}", dir, ec.message());
-  json stages = json::array();
-  std::vector<SheetTile> tiles;
-  auto dump_register = [&](const RegisterImage& ri, const std::string& stem,
-                           const std::string& label, json* files) -> std::string {
-    RegisterPlane plane = MakeRegisterPlane(RegisterName(ri.reg), ri.width, ri.height, ri.mask,
-                                            run.grid_denominator, ri.values);
-    PreviewMapping mapping = ChoosePreviewMapping(plane);
-    const std::string exr = stem + ".exr", png = stem + ".png";
-    std::string why = WriteRegisterExr((fs::path(dir) / exr).string(), plane, true);
-    if (why.empty()) why = WritePreviewPng((fs::path(dir) / png).string(), plane, mapping);
-    if (!why.empty()) return why;
-    tiles.push_back(SheetTile{label, PreviewImage(plane, mapping)});
-    std::array<double, 4> lo{}, hi{};
-    lo.fill(0);
-    hi.fill(0);
-    for (size_t c = 0; c < 4; ++c) {
-      bool first = true;
-      for (const glm::vec4& v : ri.values) {
-        double x = RealOf(v[static_cast<glm::length_t>(c)], run.grid_denominator);
-        if (first || x < lo[c]) lo[c] = x;
-        if (first || x > hi[c]) hi[c] = x;
-        first = false;
-      }
-    }
-    json channel_min = json::array(), channel_max = json::array();
-    for (size_t c = 0; c < 4; ++c) {
-      bool on = ri.mask & (1u << c);
-      channel_min.push_back(on ? json(lo[c]) : json(nullptr));
-      channel_max.push_back(on ? json(hi[c]) : json(nullptr));
-    }
-    files->push_back(json{{"register", RegisterName(ri.reg)},
-                          {"mask", MaskLetters(ri.mask)},
-                          {"exr", exr},
-                          {"png", png},
-                          {"preview", PreviewMappingJson(mapping)},
-                          {"min", channel_min},
-                          {"max", channel_max}});
-    return {};
-  };
-  for (const StageResult& s : run.stages) {
-    json files = json::array(), text = json::array();
-    for (int i : s.instructions) text.push_back(program.instructions[static_cast<size_t>(i)].text);
-    for (const RegisterImage& ri : s.written) {
-      std::string label = fmt::format("stage {} {}: {}", s.stage, RegisterName(ri.reg),
-                                      text.empty() ? std::string() : text[0].get<std::string>());
-      std::string why = dump_register(
-          ri, fmt::format("stage{:02d}_{}", s.stage, RegisterName(ri.reg)), label, &files);
-      if (!why.empty()) return why;
-    }
-    json row{{"stage", s.stage},
-             {"instructions", s.instructions},
-             {"text", text},
-             {"registers", files},
-             {"milliseconds", s.milliseconds}};
-    row.update(CountsJson(s.counts));
-    stages.push_back(row);
-  }
-  json final_files = json::array();
-  std::string why = dump_register(run.r0, "final_r0", "final r0", &final_files);
-  if (!why.empty()) return why;
-  why = WriteContactSheet((fs::path(dir) / "contact_sheet.png").string(), tiles, SheetOptions{});
-  if (!why.empty()) return why;
-  json manifest{{"shader", o.shader},
-                {"version", VersionText(program.version)},
-                {"profile", profile.name},
-                {"grid_denominator", run.grid_denominator},
-                {"engine", EngineName(o.engine)},
-                {"width", run.width},
-                {"height", run.height},
-                {"stages", stages},
-                {"final", final_files[0]},
-                {"contact_sheet", "contact_sheet.png"},
-                {"totals", CountsJson(run.totals)}};
-  why = WriteFileAtomic((fs::path(dir) / "manifest.json").string(), manifest.dump(2) + "\n");
-  if (!why.empty()) return why;
-  *manifest_out = manifest;
-  return {};
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -416,13 +314,6 @@ int RunCommand(const RunFlags& flags) {
   }
   if (!validation.valid()) return kExitCheckFailed;
 
-  EngineFn engine = FindEngine(o.engine);
-  if (engine == nullptr)
-    return UsageError(
-        fmt::format("--engine: '{}' is not available in this build (available: "
-                    "reference)",
-                    EngineName(o.engine)));
-
   if (!o.dump.empty() && fs::exists(o.dump) && !o.force)
     return UsageError(
         fmt::format("--dump: '{}' already exists (use --force to write into it)", o.dump));
@@ -432,8 +323,7 @@ int RunCommand(const RunFlags& flags) {
   PlaneMasks(program, &color_mask, &texcoord_mask);
   FillPixelInputs(o, color_mask, texcoord_mask, &o.inputs.pixels);
 
-  EngineRequest request{program, plan, *profile, o.inputs, o};
-  std::optional<EngineOutput> out = engine(request, &reason);
+  std::optional<engine::RunOutput> out = RunEngine(o, program, plan, *profile, &reason);
   if (!out) return UsageError(fmt::format("--engine {}: {}", EngineName(o.engine), reason));
   for (const Diagnostic& d : out->diagnostics) {
     if (!o.json) fmt::print(stderr, "{}\n", FormatDiagnostic(d, text));
@@ -447,7 +337,13 @@ int RunCommand(const RunFlags& flags) {
   }
   json manifest;
   if (!o.dump.empty()) {
-    std::string why = WriteDump(o.dump, program, *profile, o, run, &manifest);
+    engine::DumpRequest dump;
+    dump.program = &program;
+    dump.profile = &*profile;
+    dump.run = &run;
+    dump.extra = {{"shader", o.shader}, {"engine", EngineName(o.engine)},
+                  {"backend", BackendName(o.backend)}};
+    std::string why = engine::WriteDump(o.dump, dump, &manifest);
     if (!why.empty()) return UsageError(fmt::format("--dump: {}", why));
   }
 

@@ -1,0 +1,288 @@
+// `ps1x golden check|update [CASE...]` (issue 8): golden-image tests of fixtures/golden/<case>/
+// (layout in golden/case.h, README "Golden tests").
+//   check: render each case, compare strictly, print pass / warn / FAIL per case; on a failure
+//     write the actual, difference and heatmap images (into --report DIR, or a temporary folder
+//     named in the output) and name the first divergent stage. Exit 0 all pass (warn counts as
+//     pass), 1 any fail, 2 usage or input error (missing case, corrupt case.json, no reference).
+//   update: re-render and rewrite the references that changed, with provenance. Exit 1 if
+//     anything changed (so that an update is always reviewed), 0 if nothing did, 2 on errors.
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "cli/commands.h"
+#include "engine/engine.h"
+#include "golden/case.h"
+#include "golden/check.h"
+#include "golden/references.h"
+#include "golden/render.h"
+#include "golden/run_args.h"
+#include "image/golden_report.h"
+
+namespace ps1x::cli {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+struct GoldenFlags {
+  std::vector<std::string> cases;
+  std::string root = "fixtures/golden";
+  std::string report;
+  std::string engine;  // empty: each case's own engine
+  std::string backend = "osmesa";
+  std::string variant;  // update: write ref/variants/<name>/
+  bool json = false;
+};
+
+struct Resolved {
+  std::optional<engine::EngineKind> engine;  // nullopt: the case's
+  engine::BackendKind backend = engine::BackendKind::kOsMesa;
+  std::vector<std::string> names;
+};
+
+// Checks flags; "" or a usage error line.
+std::string Resolve(const GoldenFlags& f, Resolved* out) {
+  if (!f.engine.empty()) {
+    out->engine = engine::ParseEngine(f.engine);
+    if (!out->engine)
+      return fmt::format("--engine: expected reference, multipass or fused, found '{}'", f.engine);
+  }
+  std::optional<engine::BackendKind> b = engine::ParseBackend(f.backend);
+  if (!b) return fmt::format("--backend: expected osmesa or egl, found '{}'", f.backend);
+  out->backend = *b;
+  if (!f.variant.empty() && (f.variant.find('/') != std::string::npos || f.variant == "." ||
+                             f.variant == ".."))
+    return fmt::format("--variant: expected a folder name, found '{}'", f.variant);
+  if (!f.cases.empty()) {
+    out->names = f.cases;
+    return {};
+  }
+  std::string why;
+  std::optional<std::vector<std::string>> all = golden::ListCases(f.root, &why);
+  if (!all) return why;
+  if (all->empty()) return fmt::format("--root: no golden cases (folders with case.json) in '{}'", f.root);
+  out->names = *all;
+  return {};
+}
+
+// One status line on a terminal, rewritten in place; nothing when stderr is a file or pipe.
+class Progress {
+ public:
+  Progress() : m_tty(isatty(fileno(stderr)) != 0) {}
+  void Show(size_t i, size_t n, const std::string& verb, const std::string& name) {
+    if (!m_tty) return;
+    fmt::print(stderr, "\r\033[K[{}/{}] {} {}...", i + 1, n, verb, name);
+    std::fflush(stderr);
+  }
+  void Clear() {
+    if (m_tty) fmt::print(stderr, "\r\033[K");
+  }
+
+ private:
+  bool m_tty;
+};
+
+std::string ArtifactsRoot(const GoldenFlags& f) {
+  if (!f.report.empty()) return f.report;
+  // Chosen now, created only when a case fails (CheckCase creates it).
+  const auto stamp = std::chrono::system_clock::now().time_since_epoch().count();
+  return (fs::temp_directory_path() / fmt::format("ps1x-golden-{}-{}", getpid(), stamp)).string();
+}
+
+int CheckCommand(const GoldenFlags& f) {
+  Resolved r;
+  if (std::string why = Resolve(f, &r); !why.empty()) return UsageError(why);
+  const std::string artifacts_root = ArtifactsRoot(f);
+  engine::Session session(r.backend);
+  Progress progress;
+  std::vector<golden::CaseOutcome> outcomes;
+  int passed = 0, warned = 0, failed = 0, errors = 0;
+  for (size_t i = 0; i < r.names.size(); ++i) {
+    const std::string& name = r.names[i];
+    progress.Show(i, r.names.size(), "checking", name);
+    std::string why;
+    std::optional<golden::GoldenCase> c = golden::LoadCase(f.root, name, &why);
+    golden::CaseOutcome o;
+    if (!c) {
+      o.name = name;
+      o.input_error = true;
+      o.error = why;
+      o.reasons = {why};
+    } else {
+      golden::CheckOptions options;
+      options.artifacts_dir = (fs::path(artifacts_root) / name).string();
+      options.always_write_artifacts = !f.report.empty();
+      o = golden::CheckCase(*c, r.engine.value_or(c->engine), session, golden::ParseRunArgs, options);
+    }
+    progress.Clear();
+    if (o.input_error) {
+      ++errors;
+    } else if (o.verdict == Verdict::kFail) {
+      ++failed;
+    } else if (o.verdict == Verdict::kWarn) {
+      ++warned;
+    } else {
+      ++passed;
+    }
+    if (!f.json) {
+      const std::string variant = o.variant.empty() ? "" : fmt::format(", variant {}", o.variant);
+      if (o.input_error) {
+        fmt::print("error {}: {}\n", name, o.error);
+      } else if (o.verdict == Verdict::kPass) {
+        fmt::print("pass  {} ({}{}, {:.1f} ms)\n", name, o.engine, variant, o.milliseconds);
+      } else {
+        fmt::print("{}  {} ({}{})\n", o.verdict == Verdict::kWarn ? "warn" : "FAIL", name, o.engine,
+                   variant);
+        for (const std::string& line : o.reasons) fmt::print("      {}\n", line);
+        if (o.divergence) fmt::print("      {}\n", golden::DescribeDivergence(*o.divergence));
+        if (!o.artifacts_dir.empty() && f.report.empty())
+          fmt::print("      images (actual, diff, heatmap) in {}\n", o.artifacts_dir);
+      }
+    }
+    outcomes.push_back(std::move(o));
+  }
+
+  std::string report_page;
+  if (!f.report.empty()) {
+    ReportInfo info;
+    info.properties = {{"ps1x", PS1X_VERSION},
+                       {"engine", f.engine.empty() ? "per case" : f.engine},
+                       {"backend", std::string(engine::BackendName(r.backend))},
+                       {"renderer", session.RendererDescription().empty()
+                                        ? "(no GL run)" : session.RendererDescription()},
+                       {"root", f.root}};
+    std::vector<ReportCase> rows;
+    for (const golden::CaseOutcome& o : outcomes) rows.push_back(golden::ToReportCase(o));
+    report_page = (fs::path(f.report) / "index.html").string();
+    std::error_code ec;
+    fs::create_directories(f.report, ec);
+    if (std::string why = WriteGoldenReport(report_page, info, rows); !why.empty())
+      return UsageError(fmt::format("--report: {}", why));
+  }
+
+  if (f.json) {
+    json cases = json::array();
+    for (const golden::CaseOutcome& o : outcomes) cases.push_back(golden::OutcomeJson(o));
+    json summary{{"cases", cases},
+                 {"pass", passed},
+                 {"warn", warned},
+                 {"fail", failed},
+                 {"error", errors},
+                 {"report", report_page.empty() ? json(nullptr) : json(report_page)}};
+    fmt::print("{}\n", summary.dump(2));
+  } else {
+    fmt::print("golden check: {} case(s): {} pass, {} warn, {} fail, {} error{}\n", outcomes.size(),
+               passed, warned, failed, errors,
+               report_page.empty() ? "" : fmt::format("; report {}", report_page));
+  }
+  if (errors > 0) return kExitUsage;
+  return failed > 0 ? kExitCheckFailed : kExitOk;
+}
+
+int UpdateCommand(const GoldenFlags& f) {
+  Resolved r;
+  if (std::string why = Resolve(f, &r); !why.empty()) return UsageError(why);
+  engine::Session session(r.backend);
+  Progress progress;
+  json rows = json::array();
+  int changed = 0, errors = 0;
+  for (size_t i = 0; i < r.names.size(); ++i) {
+    const std::string& name = r.names[i];
+    progress.Show(i, r.names.size(), "updating", name);
+    std::string why;
+    std::optional<golden::GoldenCase> c = golden::LoadCase(f.root, name, &why);
+    std::optional<golden::CaseRender> render;
+    engine::EngineKind kind = engine::EngineKind::kReference;
+    bool input_error = false;
+    if (c) {
+      kind = r.engine.value_or(c->engine);
+      render = golden::RenderCase(*c, kind, session, golden::ParseRunArgs, &why, &input_error);
+    }
+    std::optional<golden::UpdateResult> u;
+    if (render) {
+      golden::Provenance p;
+      p.ps1x_version = PS1X_VERSION;
+      p.backend = std::string(engine::BackendName(r.backend));
+      p.renderer = session.RendererDescription();
+      p.command = fmt::format("ps1x golden update {} --engine {}{}{}", name, engine::EngineName(kind),
+                              kind == engine::EngineKind::kReference ? "" : " --backend " + p.backend,
+                              f.variant.empty() ? "" : " --variant " + f.variant);
+      u = golden::UpdateReferences(*c, f.variant, *render, kind, p, &why);
+    }
+    progress.Clear();
+    if (!u) {
+      ++errors;
+      if (!f.json) fmt::print("error {}: {}\n", name, why);
+      rows.push_back(json{{"case", name}, {"error", why}});
+      continue;
+    }
+    if (u->changed) ++changed;
+    if (!f.json) {
+      fmt::print("{} {} ({}{})\n", u->changed ? "changed  " : "unchanged", name,
+                 engine::EngineName(kind), f.variant.empty() ? "" : ", variant " + f.variant);
+      for (const std::string& line : u->changes) fmt::print("      {}\n", line);
+    }
+    rows.push_back(json{{"case", name},
+                        {"changed", u->changed},
+                        {"changes", u->changes},
+                        {"engine", engine::EngineName(kind)},
+                        {"ref", u->ref_dir}});
+  }
+  if (f.json) {
+    fmt::print("{}\n", json{{"cases", rows}, {"changed", changed}, {"error", errors}}.dump(2));
+  } else {
+    fmt::print("golden update: {} case(s): {} changed{}{}\n", r.names.size(), changed,
+               errors ? fmt::format(", {} error", errors) : "",
+               changed ? " - review the changes (git diff) before committing" : "");
+  }
+  if (errors > 0) return kExitUsage;
+  return changed > 0 ? kExitCheckFailed : kExitOk;
+}
+
+void AddCommonFlags(CLI::App* cmd, GoldenFlags* f) {
+  cmd->add_option("cases", f->cases, "Case names (folders of --root); default: every case");
+  cmd->add_option("--root", f->root, "Folder of golden cases (default fixtures/golden)");
+  cmd->add_option("--engine", f->engine,
+                  "reference | multipass | fused: overrides each case's engine (default: the "
+                  "case's, multipass unless it says otherwise)");
+  cmd->add_option("--backend", f->backend, "GL backend of the GL engines: osmesa | egl");
+  cmd->add_flag("--json", f->json, "Print a machine-readable JSON summary");
+}
+
+}  // namespace
+
+void RegisterGoldenCommand(CLI::App& app, CliState& state) {
+  auto* golden = app.add_subcommand("golden", "Golden-image tests: check renders against "
+                                              "fixtures/golden, or update the references");
+  golden->require_subcommand(1);
+  auto check_flags = std::make_shared<GoldenFlags>();
+  auto* check = golden->add_subcommand(
+      "check", "Render each case and compare strictly with its references (exit 0 pass, 1 fail, "
+               "2 error)");
+  AddCommonFlags(check, check_flags.get());
+  check->add_option("--report", check_flags->report,
+                    "Write an HTML page (DIR/index.html) with expected | actual | diff per case");
+  check->callback([&state, check_flags] { state.exit_code = CheckCommand(*check_flags); });
+
+  auto update_flags = std::make_shared<GoldenFlags>();
+  auto* update = golden->add_subcommand(
+      "update", "Re-render and rewrite changed references with provenance (exit 1 if anything "
+                "changed: review it)");
+  AddCommonFlags(update, update_flags.get());
+  update->add_option("--variant", update_flags->variant,
+                     "Write ref/variants/NAME instead of ref/ (only where measured differences "
+                     "need a per-backend reference)");
+  update->callback([&state, update_flags] { state.exit_code = UpdateCommand(*update_flags); });
+}
+
+}  // namespace ps1x::cli

@@ -1,0 +1,40 @@
+# Golden-image cases (issue 8): one CTest test per fixtures/golden/<case>/case.json, named
+# golden.<case>, so `ctest -R golden` runs them (on OSMesa for the GL engines).
+#
+# PS1X_GOLDEN_ENGINE overrides every case's engine; empty (the default) runs each case's own,
+# multipass unless the case says otherwise. The references are made by the CPU reference engine,
+# so each golden.<case> is also a differential test of the GL engine against the oracle. A case
+# whose engine cannot run FAILS (no silent fallback); set "reference" to test the runner on a
+# machine without a usable GL stack.
+set(PS1X_GOLDEN_ENGINE "" CACHE STRING
+  "Engine for the golden.* tests: reference | multipass | fused | empty (each case's own)")
+set(PS1X_GOLDEN_BACKEND "osmesa" CACHE STRING "GL backend for the golden.* tests: osmesa | egl")
+
+set(_golden_root ${PROJECT_SOURCE_DIR}/fixtures/golden)
+file(GLOB _golden_cases CONFIGURE_DEPENDS ${_golden_root}/*/case.json)
+set(_golden_engine_args)
+if(PS1X_GOLDEN_ENGINE)
+  set(_golden_engine_args --engine ${PS1X_GOLDEN_ENGINE})
+endif()
+foreach(_case_json ${_golden_cases})
+  get_filename_component(_case_dir ${_case_json} DIRECTORY)
+  get_filename_component(_case ${_case_dir} NAME)
+  add_test(NAME golden.${_case}
+    COMMAND ps1x golden check ${_case} --root ${_golden_root} ${_golden_engine_args}
+      --backend ${PS1X_GOLDEN_BACKEND}
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(golden.${_case} PROPERTIES LABELS golden TIMEOUT 120)
+endforeach()
+
+# The command's exit codes (0 pass, 1 fail or changed, 2 input error) on a copy of one case.
+add_test(NAME golden_cli.exit_codes
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli_exit_codes.sh $<TARGET_FILE:ps1x> ${PROJECT_SOURCE_DIR})
+set_tests_properties(golden_cli.exit_codes PROPERTIES LABELS golden TIMEOUT 120)
+
+# The runner's unit tests (src/golden/*_test.cpp) parse case arguments with the `ps1x run`
+# parser, which lives in the ps1x executable's sources (golden/run_args.h): compile it in.
+if(TARGET ps1x_golden_test)
+  target_sources(ps1x_golden_test PRIVATE ${PROJECT_SOURCE_DIR}/src/cli/run_options.cpp)
+  target_include_directories(ps1x_golden_test PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  target_link_libraries(ps1x_golden_test PRIVATE CLI11::CLI11)
+endif()
