@@ -316,15 +316,24 @@ TEST_F(RunCli, BadFlag_OneLineExit2NoOutput) {
   EXPECT_EQ(r.err, "ps1x: error: --const: expected cN=r,g,b,a with N in 0..7, found 'c9=1'\n");
 }
 
-TEST_F(RunCli, GlEnginesNotInThisBuild_Exit2) {
+// The GL engines through the CLI: the same hand-derived bytes as the reference
+// (MovConst_Nv2x_PngJsonAndTrace: 0.5 -> 128, 0.25 -> 64 on the 1/255 grid), and a bad
+// backend name is a usage error that writes nothing.
+TEST_F(RunCli, GlEngines_SameBytesAsTheHandDerivation) {
   std::string shader = Shader("mov.psh", "ps.1.1\nmov r0, c0\n");
-  std::string png = Path("out.png");
   for (const char* engine : {"multipass", "fused"}) {
-    Result r = Run({shader, "--engine", engine, "-o", png});
-    EXPECT_EQ(r.rc, 2) << engine;
-    EXPECT_NE(r.err.find("not available in this build"), std::string::npos) << r.err;
-    EXPECT_FALSE(fs::exists(png));
+    std::string png = Path(std::string(engine) + ".png");
+    Result r = Run({shader, "--engine", engine, "--const", "c0=0.5,0.25,1,0", "--size", "5x3",
+                    "-o", png});
+    ASSERT_EQ(r.rc, 0) << engine << ": " << r.err;
+    auto px = Bytes(png);
+    ASSERT_EQ(px.size(), 15u);
+    for (const Px& p : px) EXPECT_EQ(p, (Px{128, 64, 255, 0})) << engine;
   }
+  std::string png = Path("bad.png");
+  Result r = Run({shader, "--engine", "multipass", "--backend", "vulkan", "-o", png});
+  EXPECT_EQ(r.rc, 2) << r.err;
+  EXPECT_FALSE(fs::exists(png));
 }
 
 TEST_F(RunCli, InvalidShader_DiagnosticsExit1) {
