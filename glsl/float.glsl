@@ -7,26 +7,47 @@
 // or reorder sums, so this profile is bit-identical between engines only where the compiled
 // code agrees; the quantized profiles are immune.
 
+// PS_PRECISE (glsl_library.cpp) on every local keeps each step one rounded float operation.
 vec4 ps_fsource(vec4 x, bool invert, bool bias, bool bx2, bool x2, bool negate) {
-  if (invert) x = 1.0 - x;
-  if (bias) x = x - 0.5;
-  if (bx2) x = 2.0 * (x - 0.5);
-  if (x2) x = 2.0 * x;
-  if (negate) x = -x;
-  return x;
+  PS_PRECISE vec4 y = x;
+  if (invert) y = 1.0 - y;
+  if (bias) y = y - 0.5;
+  if (bx2) y = 2.0 * (y - 0.5);
+  if (x2) y = 2.0 * y;
+  if (negate) y = -y;
+  return y;
 }
 
 vec4 ps_fop_mov(vec4 s0) { return s0; }
-vec4 ps_fop_add(vec4 s0, vec4 s1) { return s0 + s1; }
-vec4 ps_fop_sub(vec4 s0, vec4 s1) { return s0 - s1; }
-vec4 ps_fop_mul(vec4 s0, vec4 s1) { return s0 * s1; }
-vec4 ps_fop_mad(vec4 s0, vec4 s1, vec4 s2) { return s0 * s1 + s2; }
-vec4 ps_fop_lrp(vec4 s0, vec4 s1, vec4 s2) { return s0 * s1 + (1.0 - s0) * s2; }
+vec4 ps_fop_add(vec4 s0, vec4 s1) {
+  PS_PRECISE vec4 r = s0 + s1;
+  return r;
+}
+vec4 ps_fop_sub(vec4 s0, vec4 s1) {
+  PS_PRECISE vec4 r = s0 - s1;
+  return r;
+}
+vec4 ps_fop_mul(vec4 s0, vec4 s1) {
+  PS_PRECISE vec4 r = s0 * s1;
+  return r;
+}
+vec4 ps_fop_mad(vec4 s0, vec4 s1, vec4 s2) {
+  PS_PRECISE vec4 r = s0 * s1 + s2;
+  return r;
+}
+vec4 ps_fop_lrp(vec4 s0, vec4 s1, vec4 s2) {
+  PS_PRECISE vec4 r = s0 * s1 + (1.0 - s0) * s2;
+  return r;
+}
 // Summed left to right like src/reference/arith.cpp, not with dot() (whose order is the
 // compiler's).
-vec4 ps_fop_dp3(vec4 s0, vec4 s1) { return vec4(s0.r * s1.r + s0.g * s1.g + s0.b * s1.b); }
+vec4 ps_fop_dp3(vec4 s0, vec4 s1) {
+  PS_PRECISE float r = s0.r * s1.r + s0.g * s1.g + s0.b * s1.b;
+  return vec4(r);
+}
 vec4 ps_fop_dp4(vec4 s0, vec4 s1) {
-  return vec4(s0.r * s1.r + s0.g * s1.g + s0.b * s1.b + s0.a * s1.a);
+  PS_PRECISE float r = s0.r * s1.r + s0.g * s1.g + s0.b * s1.b + s0.a * s1.a;
+  return vec4(r);
 }
 
 // Per component c ? x : y, selected (a blend s2 + (s1 - s2) c would round).
@@ -48,14 +69,20 @@ vec4 ps_fop_cmp(vec4 s0, vec4 s1, vec4 s2) {
 
 // m = (M00, M01, M10, M11) as reals.
 vec4 ps_fop_bem(vec4 s0, vec4 s1, vec4 m) {
-  return vec4(s0.r + m.x * s1.r + m.z * s1.g, s0.g + m.y * s1.r + m.w * s1.g, s0.b, s0.a);
+  PS_PRECISE float r = s0.r + m.x * s1.r + m.z * s1.g;
+  PS_PRECISE float g = s0.g + m.y * s1.r + m.w * s1.g;
+  return vec4(r, g, s0.b, s0.a);
 }
 
 // Shift (multiply by up = 1, 2, 4, 8, divide by down = 1, 2, 4, 8: exact powers of two), then
 // _sat to [0, 1].
 vec4 ps_fresult(vec4 x, float up, float down, bool sat, out ivec4 saturated) {
-  x = x * up / down;
-  vec4 clamped = clamp(x, 0.0, 1.0);
+  PS_PRECISE vec4 y = x * up / down;
+  x = y;
+  // std::clamp of the reference: x < 0 gives 0, x > 1 gives 1, else x itself, so -0.0 stays
+  // -0.0 (GLSL clamp() may return +0.0 there).
+  vec4 clamped = ps_fselect(lessThan(x, vec4(0.0)), vec4(0.0),
+                            ps_fselect(greaterThan(x, vec4(1.0)), vec4(1.0), x));
   saturated = sat ? ivec4(notEqual(clamped, x)) : ivec4(0);
   return sat ? clamped : x;
 }

@@ -7,102 +7,134 @@
 #include "codegen/glsl_writer.h"
 #include "codegen/instruction_emitter.h"
 #include "codegen/names.h"
+#include "codegen/texture_emitter.h"
 #include "gl/glsl_library.h"
 
 namespace ps1x::codegen {
 
 namespace {
 
-void AddUnique(std::vector<Register>* list, const Register& reg) {
-  if (std::find(list->begin(), list->end(), reg) == list->end()) list->push_back(reg);
+template <typename T>
+void AddUnique(std::vector<T>* list, const T& value) {
+  if (std::find(list->begin(), list->end(), value) == list->end()) list->push_back(value);
+}
+
+// The index of the `phase` marker, or the instruction count.
+size_t PhaseBoundary(const Program& program) {
+  for (size_t i = 0; i < program.instructions.size(); ++i)
+    if (program.instructions[i].op == Opcode::kPhase) return i;
+  return program.instructions.size();
 }
 
 }  // namespace
 
-bool EmitFusedArithmetic(const Program& program, const Plan& plan, const Profile& profile,
-                         FusedShader* out, std::string* why) {
+bool EmitFused(const Program& program, const Plan& plan, const Profile& profile, FusedShader* out,
+               std::string* why, const SamplerKeys* keys) {
   const int version = program.version.Number();
   const bool quantized = !profile.IsFloat();
   const char* type = quantized ? "ivec4" : "vec4";
   FusedShader fs;
-  std::vector<Register> temps;  // registers some stage writes: locals, starting at 0
+  std::vector<Register> temps;  // registers some live stage writes: locals, starting at 0
+  InstructionIo reads;
   for (const Stage& stage : plan.stages) {
     if (!stage.live) continue;
-    if (stage.texture) {
-      *why = fmt::format("stage {} is a texture stage; texture stages are not emitted yet",
-                         stage.index);
-      return false;
-    }
     for (int i : stage.instructions) {
       const Instruction& ins = program.instructions[static_cast<size_t>(i)];
-      if (!IsArithmeticOpcode(ins.op) || !ins.dst) {
-        *why = fmt::format("{}: not an arithmetic instruction", ins.text);
+      if (!(IsArithmeticOpcode(ins.op) || IsTextureOpcode(ins.op)) || !ins.dst) {
+        *why = fmt::format("{}: not an instruction a stage can run", ins.text);
         return false;
       }
-      AddUnique(&temps, ins.dst->reg);
-      if (ins.op == Opcode::kBem && std::find(fs.bump_stages.begin(), fs.bump_stages.end(),
-                                              ins.dst->reg.index) == fs.bump_stages.end())
-        fs.bump_stages.push_back(ins.dst->reg.index);
+      CollectInstructionIo(program, i, &reads);
+      if (WritesRegister(ins)) AddUnique(&temps, ins.dst->reg);
     }
   }
   AddUnique(&temps, Register{RegFile::kTemp, 0});
-  // Every other register read is an input: a constant uniform or a register texture.
-  for (const Stage& stage : plan.stages) {
-    if (!stage.live) continue;
-    for (int i : stage.instructions) {
-      for (const Source& src : program.instructions[static_cast<size_t>(i)].srcs) {
-        if (std::find(temps.begin(), temps.end(), src.reg) != temps.end()) continue;
-        AddUnique(src.reg.file == RegFile::kConst ? &fs.constants : &fs.textures, src.reg);
-      }
-    }
+  // Every other register read is an input: v# from its texture; an r#/t# no live stage writes
+  // reads as 0 (a local), as the multipass engine's zero texture does.
+  std::vector<Register> zeros;
+  for (const Register& r : reads.registers) {
+    if (std::find(temps.begin(), temps.end(), r) != temps.end()) continue;
+    AddUnique(r.file == RegFile::kColor ? &fs.io.textures : &zeros, r);
   }
+  fs.io.constants = reads.constants;
+  fs.io.bump_stages = reads.bem;
+  fs.io.texcoords = reads.texcoords;
+  fs.io.images = reads.images;
+  fs.io.bumpenv = reads.bumpenv;
+  fs.io.luminance = reads.luminance;
 
   GlslWriter w;
-  w.Comment(fmt::format("ps1x fused program of {}", program.file));
-  for (const Register& r : fs.textures) w.Line("uniform sampler2D {};", SamplerName(r));
-  for (const Register& r : fs.constants) w.Line("uniform vec4 {};", UniformName(r));
-  for (int b : fs.bump_stages) w.Line("uniform vec4 {};", BumpUniformName(b));
+  w.Comment("ps1x fused program");
+  DeclareInputs(&w, fs.io);
+  if (!quantized) w.Line("uniform vec4 {};", kFusedOneUniform);
   w.Blank();
   w.Open("void main()");
-  for (const Register& r : fs.textures)
-    w.Line("{} {} = {}({});", type, RegisterName(r), quantized ? "ps_fetch_counts" : "ps_fetch",
-           SamplerName(r));
-  for (const Register& r : fs.constants)
-    w.Line("{} {} = {}({});", type, RegisterName(r), type, UniformName(r));
-  for (int b : fs.bump_stages)
-    w.Line("{} {}_value = {}({});", type, BumpUniformName(b), type, BumpUniformName(b));
+  ReadInputs(&w, fs.io, profile);
   for (const Register& r : temps) w.Line("{} {} = {}(0);", type, RegisterName(r), type);
-  w.Line("ivec4 any_sat = ivec4(0);");
-  w.Line("ivec4 any_clip = ivec4(0);");
+  for (const Register& r : zeros) w.Line("{} {} = {}(0);", type, RegisterName(r), type);
+  w.Line("vec4 state = vec4(0.0);");
+  w.Line("ivec4 sat_count = ivec4(0);");
+  w.Line("ivec4 clip_count = ivec4(0);");
+  const size_t boundary = PhaseBoundary(program);
+  bool alpha_lost = false;
+  auto lose_alpha = [&]() {
+    // ps1x-reference.md 2.5: every r#.a is 0 after `phase` (docs/arithmetic.md).
+    w.Comment("phase: the alpha of every r# is lost");
+    for (const Register& r : temps)
+      if (r.file == RegFile::kTemp) w.Line("{}.a = {}(0);", RegisterName(r), quantized ? "int" : "float");
+    alpha_lost = true;
+  };
   for (const Stage& stage : plan.stages) {
     if (!stage.live) continue;
+    if (!alpha_lost && !stage.instructions.empty() &&
+        static_cast<size_t>(stage.instructions[0]) > boundary)
+      lose_alpha();
     w.Comment(fmt::format("stage {}", stage.index));
     w.Open("");
     // Both halves of a pair read the registers before either writes (ps1x-reference.md 6.6):
     // the halves write `<reg>_out`, copied back after the stage.
     std::vector<Register> written;
-    for (int i : stage.instructions)
-      AddUnique(&written, program.instructions[static_cast<size_t>(i)].dst->reg);
+    for (int i : stage.instructions) {
+      const Instruction& ins = program.instructions[static_cast<size_t>(i)];
+      if (WritesRegister(ins)) AddUnique(&written, ins.dst->reg);
+    }
     for (const Register& r : written)
       w.Line("vec4 {}_out = vec4({});", RegisterName(r), RegisterName(r));
     w.Line("ivec4 flags = ivec4(0);");
-    for (int i : stage.instructions)
-      EmitArithmeticInstruction(&w, program.instructions[static_cast<size_t>(i)], version, profile);
-    for (const Register& r : written)
+    for (int i : stage.instructions) {
+      const Instruction& ins = program.instructions[static_cast<size_t>(i)];
+      if (IsArithmeticOpcode(ins.op))
+        EmitArithmeticInstruction(&w, ins, version, profile);
+      else
+        EmitTextureInstruction(&w, program, i, profile, keys);
+    }
+    for (const Register& r : written) {
       w.Line("{} = {}({}_out);", RegisterName(r), type, RegisterName(r));
-    // Per channel, did any stage saturate or clip it (0/1 each; a pair's halves write
-    // disjoint channels, so flags is at most 3).
-    w.Line("any_sat += (flags - 2 * (flags / 2)) * (ivec4(1) - any_sat);");
-    w.Line("any_clip += (flags / 2) * (ivec4(1) - any_clip);");
+      // Under `float` a register is rounded to float at every stage, as multipass stores it:
+      // the product with a uniform 1.0 (exact, -0.0 kept) keeps the compiler from contracting
+      // or reassociating arithmetic across stages (design.md pitfall 3).
+      if (!quantized) w.Line("{} = {} * {};", RegisterName(r), RegisterName(r), kFusedOneUniform);
+    }
+    // flags is 1 saturated + 2 clipped per written channel (a pair's halves write disjoint
+    // channels), so each stage adds at most 1 to each count.
+    w.Line("sat_count += flags - 2 * (flags / 2);");
+    w.Line("clip_count += flags / 2;");
     w.Close();
   }
-  w.Line("gl_FragData[0] = vec4(r0);");
-  w.Line("gl_FragData[1] = vec4(any_sat + 2 * any_clip);");
+  if (!alpha_lost && boundary < program.instructions.size()) lose_alpha();
+  w.Line("gl_FragData[{}] = vec4(r0);", kFusedR0);
+  w.Line("gl_FragData[{}] = vec4(sat_count);", kFusedSaturated);
+  w.Line("gl_FragData[{}] = vec4(clip_count);", kFusedClipped);
+  w.Line("gl_FragData[{}] = state;", kFusedState);
   w.Close();
-
   fs.fragment = gl::FragmentPrelude(profile) + w.text();
   *out = std::move(fs);
   return true;
+}
+
+bool EmitFusedArithmetic(const Program& program, const Plan& plan, const Profile& profile,
+                         FusedShader* out, std::string* why) {
+  return EmitFused(program, plan, profile, out, why);
 }
 
 }  // namespace ps1x::codegen

@@ -34,5 +34,23 @@ std::string UniformName(const Register& reg) {
 std::string BumpUniformName(int stage) {
   return fmt::format("ps_bem{}", stage);
 }
+std::string TexcoordName(int k) {
+  return fmt::format("tc{}", k);
+}
+std::string TexcoordSampler(int k) {
+  return fmt::format("ps_tc{}", k);
+}
+std::string ImageSampler(int m) {
+  return fmt::format("ps_image{}", m);
+}
+std::string ImageUniform(int m, const char* what) {
+  return fmt::format("ps_image{}_{}", m, what);
+}
+std::string BumpEnvUniform(int m) {
+  return fmt::format("ps_bumpenv{}", m);
+}
+std::string LuminanceUniform(int m) {
+  return fmt::format("ps_lum{}", m);
+}
 
 }  // namespace ps1x::codegen

@@ -1,12 +1,15 @@
-// The multipass engine's per-stage programs (issue 4): one fragment shader per arithmetic stage
-// (one instruction or a co-issued pair), written on the glsl/ helpers in docs/arithmetic.md
-// order, reading the register textures it needs and writing the registers it changes.
+// The multipass engine's per-stage programs (issue 4): one fragment shader per stage (one
+// instruction, a co-issued pair, or one texture instruction), written on the glsl/ helpers in
+// docs/arithmetic.md order, reading the register textures it needs and writing the registers
+// it changes.
 #pragma once
 
 #include <string>
 #include <vector>
 
 #include "asm/program.h"
+#include "codegen/glsl_writer.h"
+#include "codegen/texture_emitter.h"
 #include "profile/profile.h"
 #include "validate/plan.h"
 
@@ -23,10 +26,20 @@ struct StageInterface {
   // bem: uniform vec4 BumpUniformName(n) with (m00, m01, m10, m11) as grid counts (reals under
   // `float`) for stage n = the destination register number.
   std::vector<int> bump_stages;
+  // Texture stages (codegen/texture_emitter.h names): TC(k) float textures TexcoordSampler(k);
+  // stage images ImageSampler(m) with ImageUniform(m, "size" / "mode" / "signed"); texbem
+  // matrices BumpEnvUniform(m) and texbeml LuminanceUniform(m) as floats.
+  std::vector<int> texcoords;
+  std::vector<int> images;
+  std::vector<int> bumpenv;
+  std::vector<int> luminance;
   // gl_FragData[i] is outputs[i]'s new value, every channel (unwritten ones copied).
   std::vector<Register> outputs;
   // gl_FragData[flags_output]: per channel, 1 saturated + 2 clipped, for written channels.
   int flags_output = -1;
+  // texkill / depth stages: the state texture kStateSampler (killed, depth, has depth, 0) is
+  // read, and its new value is gl_FragData[state_output]; -1 when the stage does not touch it.
+  int state_output = -1;
 };
 
 struct StageShader {
@@ -34,8 +47,19 @@ struct StageShader {
   StageInterface io;
 };
 
-// Expects a validated program and a stage of its plan. false and a reason for a stage it
-// cannot emit (texture stages are not emitted yet).
+// Expects a validated program and a stage of its plan (arithmetic or texture). false and a
+// reason for an instruction it cannot emit.
+// `keys` (optional): the sampler state baked into texture stages (texture_emitter.h).
+bool EmitStage(const Program& program, const Stage& stage, const Profile& profile,
+               StageShader* out, std::string* why, const SamplerKeys* keys = nullptr);
+
+// Shared with the fused emitter: the uniform declarations of `io`'s inputs (registers,
+// constants, bem, TC, images, texbem, state), and main()'s first statements reading them into
+// locals named after them (codegen/names.h).
+void DeclareInputs(GlslWriter* w, const StageInterface& io);
+void ReadInputs(GlslWriter* w, const StageInterface& io, const Profile& profile);
+
+// The earlier name, kept for callers of arithmetic stages; the same as EmitStage.
 bool EmitArithmeticStage(const Program& program, const Stage& stage, const Profile& profile,
                          StageShader* out, std::string* why);
 

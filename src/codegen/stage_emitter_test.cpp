@@ -250,7 +250,7 @@ int64_t CompareWithReference(GlHarness& h, const char* text, const Profile& prof
   std::vector<std::unique_ptr<gl::FloatTexture>> keep;
   gl::Pass pass;
   pass.program = program;
-  for (const Register& r : fused.textures) {
+  for (const Register& r : fused.io.textures) {
     EXPECT_EQ(r.file, RegFile::kColor);
     std::vector<glm::vec4> counts;
     for (const glm::vec4& v : in.pixels.color[size_t(r.index)]) {
@@ -261,10 +261,11 @@ int64_t CompareWithReference(GlHarness& h, const char* text, const Profile& prof
     keep.push_back(h.Texture(w, hgt, counts));
     pass.inputs.push_back({SamplerName(r), keep.back().get()});
   }
-  for (const Register& r : fused.constants) {
+  for (const Register& r : fused.io.constants) {
     auto it = constants.find(r.index);
     pass.uniforms.push_back({UniformName(r), it == constants.end() ? glm::vec4(0) : it->second});
   }
+  if (profile.IsFloat()) pass.uniforms.push_back({kFusedOneUniform, glm::vec4(1)});
   auto r0 = h.Texture(w, hgt), any = h.Texture(w, hgt);
   pass.outputs = {r0.get(), any.get()};
   EXPECT_TRUE(h.runner->Run(pass, &why)) << why;

@@ -1,5 +1,5 @@
 set(_engine_deps ps1x_reference ps1x_validate ps1x_profile ps1x_asm ps1x_common ps1x_image nlohmann_json::nlohmann_json)
-foreach(m gl codegen)
+foreach(m power gl codegen)
   if(TARGET ps1x_${m})
     list(APPEND _engine_deps ps1x_${m})
   endif()

@@ -1,16 +1,24 @@
 #include <chrono>
 
 #include "engine/engine.h"
+#include "engine/gl_engines.h"
 
 namespace ps1x::engine {
 
-// GL state of a session: filled in by the GL engines (gl_engines.cpp).
-struct Session::Impl {};
+// GL state of a session: the context (made on the first GL run, for the session's backend), its
+// program cache and textures (engine/gl_engines.h).
+struct Session::Impl {
+  explicit Impl(BackendKind backend) : gl(backend) {}
+  GlEngines gl;
+};
 
-Session::Session(BackendKind backend) : m_backend(backend) {}
+Session::Session(BackendKind backend)
+    : m_backend(backend), m_impl(std::make_unique<Impl>(backend)) {}
 Session::~Session() = default;
 
-std::string Session::RendererDescription() const { return {}; }
+std::string Session::RendererDescription() const {
+  return m_impl->gl.RendererDescription();
+}
 
 std::optional<RunOutput> Session::Run(EngineKind engine, const RunRequest& r, std::string* reason) {
   auto start = std::chrono::steady_clock::now();
@@ -24,9 +32,12 @@ std::optional<RunOutput> Session::Run(EngineKind engine, const RunRequest& r, st
       break;
     }
     case EngineKind::kMultipass:
-    case EngineKind::kFused:
-      *reason = "the GL engines are not in this build yet";
-      return std::nullopt;
+    case EngineKind::kFused: {
+      std::optional<RunOutput> gl = m_impl->gl.Run(engine, r, reason);
+      if (!gl) return std::nullopt;
+      out = std::move(*gl);
+      break;
+    }
   }
   out.milliseconds =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();

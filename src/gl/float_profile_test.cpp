@@ -3,6 +3,7 @@
 // Includes cases where a fused multiply-add or a reordered sum would give another float.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstring>
@@ -70,7 +71,8 @@ V Evaluate(const Case& c, V* saturated) {
     float v = std::ldexp(d[j], shift);
     (*saturated)[j] = 0;
     if (c.sat) {
-      const float clamped = std::fmin(std::fmax(v, 0.0f), 1.0f);
+      // As src/reference/fixed_point.cpp FinishFloat: std::clamp keeps -0.0 (fmax would not).
+      const float clamped = std::clamp(v, 0.0f, 1.0f);
       (*saturated)[j] = clamped != v ? 1.0f : 0.0f;
       v = clamped;
     }

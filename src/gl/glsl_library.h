@@ -17,7 +17,9 @@ std::string ProfileDefines(const Profile& profile);
 
 // "#version 120", the profile's defines, then the helpers in docs/arithmetic.md order:
 // fetch, integer tools and wide numerators, source modifiers (step 3), operations (4), shift and
-// rounding (5-6), _sat and range clamp (7-8), write mask (9), texture sampling ("Inputs"). The
+// rounding (5-6), _sat and range clamp (7-8), write mask (9), texture sampling ("Inputs") and
+// the texture-addressing conversions (texture_ops.glsl). PS_PRECISE is `precise` where
+// GL_ARB_gpu_shader5 is available (no contraction of float steps). The
 // `float` profile gets the float helpers instead. A generated shader appends its uniforms and
 // main().
 std::string FragmentPrelude(const Profile& profile);

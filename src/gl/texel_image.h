@@ -19,4 +19,10 @@ std::array<bool, 4> SignedChannels(TexelFormat format);
 // 2.4).
 std::vector<glm::vec4> TexelImage(const Texture& texture, int* width, int* height);
 
+// Every image of a texture as glsl/sampling.glsl ps_sample reads it: one W x (H * D * faces)
+// image, slice z of face f from row (f * D + z) * H (the order of Texture::texels). `size`
+// receives (W, H, D, faces). An empty or unbound texture gives the 1x1 opaque black image.
+std::vector<glm::vec4> TexelStack(const Texture& texture, bool bound, int* width, int* height,
+                                  glm::vec4* size);
+
 }  // namespace ps1x::gl

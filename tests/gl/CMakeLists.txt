@@ -18,3 +18,20 @@ if(TARGET ps1x_gl_test)
       ENVIRONMENT "${_env};PS1X_SOURCE_DIR=${PROJECT_SOURCE_DIR}" LABELS "gl;determinism")
   endforeach()
 endif()
+
+# The same determinism variants for the engines (issue 4): multipass and fused against the
+# reference on random valid programs and the staging chain, under each variant; the full
+# fixture sweep runs once in the plain `engine.` tests (each variant recompiles every program,
+# a CPU-caps variant defeats Mesa's shader cache). GlEngines.OsMesaAndEgl_IdenticalBytes (in
+# the plain run) compares OSMesa with EGL surfaceless byte for byte.
+if(TARGET ps1x_engine_test)
+  set(_engine_filter "--gtest_filter=GlEngines.Random*:Staging.*")
+  foreach(v ${_variants})
+    string(REPLACE "|" ";" _parts "${v}")
+    list(GET _parts 0 _name)
+    list(GET _parts 1 _env)
+    add_test(NAME engine.determinism.${_name} COMMAND ps1x_engine_test ${_engine_filter})
+    set_tests_properties(engine.determinism.${_name} PROPERTIES
+      ENVIRONMENT "${_env};PS1X_SOURCE_DIR=${PROJECT_SOURCE_DIR}" LABELS "gl;determinism")
+  endforeach()
+endif()

@@ -1,0 +1,555 @@
+#include "engine/gl_engines.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <map>
+#include <vector>
+
+#include "codegen/fused_emitter.h"
+#include "codegen/names.h"
+#include "codegen/stage_emitter.h"
+#include "codegen/texture_emitter.h"
+#include "gl/context.h"
+#include "gl/glsl_library.h"
+#include "gl/pass.h"
+#include "gl/program_cache.h"
+#include "gl/texel_image.h"
+#include "gl/texture.h"
+#include "reference/fixed_point.h"
+
+namespace ps1x::engine {
+
+namespace {
+
+using codegen::StageInterface;
+
+
+int Key(const Register& r) {
+  return static_cast<int>(r.file) * 16 + r.index;
+}
+
+size_t PhaseBoundary(const Program& program) {
+  for (size_t i = 0; i < program.instructions.size(); ++i)
+    if (program.instructions[i].op == Opcode::kPhase) return i;
+  return program.instructions.size();
+}
+
+// The inputs of one run, converted once on the CPU with the reference's functions
+// (docs/arithmetic.md "Inputs"; src/reference/interpreter.cpp LoadConstants and InitPixel).
+struct CpuInputs {
+  int width = 0, height = 0;
+  std::array<glm::vec4, kMaxConstants> constants{};  // counts (reals under `float`)
+  std::array<glm::vec4, kMaxTextureStages> bem{};    // bem matrices: counts, not clamped
+  glm::vec4 background{};                            // r0 of uncovered / killed pixels
+  std::vector<uint8_t> covered;                      // 1 per covered pixel
+};
+
+CpuInputs ConvertInputs(const RunRequest& r) {
+  const Profile& p = *r.profile;
+  const ShaderInputs& in = *r.inputs;
+  CpuInputs out;
+  out.width = in.pixels.width;
+  out.height = in.pixels.height;
+  std::array<glm::vec4, kMaxConstants> values{};
+  // D3D8 turns each def into a constant set at bind time: the last def wins, an API set wins
+  // over it (ps1x-reference.md 2.1).
+  for (const Instruction& ins : r.program->instructions)
+    if (ins.op == Opcode::kDef && ins.dst && ins.dst->reg.index >= 0 &&
+        ins.dst->reg.index < kMaxConstants)
+      values[static_cast<size_t>(ins.dst->reg.index)] = {ins.def_values[0], ins.def_values[1],
+                                                         ins.def_values[2], ins.def_values[3]};
+  for (size_t i = 0; i < kMaxConstants; ++i) {
+    if (in.constant_set[i]) values[i] = in.constants[i];
+    for (int c = 0; c < 4; ++c)
+      out.constants[i][c] = static_cast<float>(ref::ConstantValue(values[i][c], p));
+  }
+  for (size_t s = 0; s < kMaxTextureStages; ++s) {
+    const BumpEnv& b = in.stages[s].bumpenv;
+    const std::array<float, 4> m{b.m00, b.m01, b.m10, b.m11};
+    for (int k = 0; k < 4; ++k)
+      out.bem[s][k] =
+          p.IsFloat() ? m[static_cast<size_t>(k)]
+                      : static_cast<float>(ref::RealToCount(m[static_cast<size_t>(k)], p));
+  }
+  for (int c = 0; c < 4; ++c) {
+    const double b = in.pixels.background[c];
+    out.background[c] = p.IsFloat() ? static_cast<float>(b)
+                                    : static_cast<float>(ref::RealToCount(b, p));
+  }
+  const size_t n = static_cast<size_t>(std::max(out.width, 0)) *
+                   static_cast<size_t>(std::max(out.height, 0));
+  out.covered.assign(n, 1);
+  if (!in.pixels.coverage.empty())
+    for (size_t i = 0; i < n; ++i)
+      out.covered[i] = i < in.pixels.coverage.size() && in.pixels.coverage[i] != 0;
+  return out;
+}
+
+// v# as counts; a missing colour is white (issue 3 run contract).
+std::vector<glm::vec4> ColorPlane(const RunRequest& r, int index) {
+  const PixelInputs& px = r.inputs->pixels;
+  const size_t n = static_cast<size_t>(px.width) * static_cast<size_t>(px.height);
+  const auto& plane = px.color[static_cast<size_t>(index)];
+  std::vector<glm::vec4> out(n);
+  for (size_t i = 0; i < n; ++i) {
+    const glm::vec4 c = plane.size() > i ? plane[i] : glm::vec4(1, 1, 1, 1);
+    for (int k = 0; k < 4; ++k) out[i][k] = static_cast<float>(ref::ColorValue(c[k], *r.profile));
+  }
+  return out;
+}
+
+// TC(k) as floats; a missing set is (u, v, 0, 1) at the pixel centre, as the reference has it.
+std::vector<glm::vec4> TexcoordPlane(const RunRequest& r, int index) {
+  const PixelInputs& px = r.inputs->pixels;
+  const auto& plane = px.texcoord[static_cast<size_t>(index)];
+  std::vector<glm::vec4> out(static_cast<size_t>(px.width) * static_cast<size_t>(px.height));
+  for (int y = 0; y < px.height; ++y)
+    for (int x = 0; x < px.width; ++x) {
+      const size_t i = static_cast<size_t>(y) * static_cast<size_t>(px.width) +
+                       static_cast<size_t>(x);
+      const float u = (static_cast<float>(x) + 0.5f) / static_cast<float>(px.width);
+      const float v = (static_cast<float>(y) + 0.5f) / static_cast<float>(px.height);
+      out[i] = plane.size() > i ? plane[i] : glm::vec4(u, v, 0, 1);
+    }
+  return out;
+}
+
+// The reference's test for a sampleable stage (sampling.cpp HasTexels, plus `bound`).
+bool HasTexels(const StageBinding& b) {
+  const Texture& t = b.texture;
+  const size_t faces = t.type == TextureType::kCube ? 6 : 1;
+  const size_t depth = t.type == TextureType::kVolume ? static_cast<size_t>(std::max(t.depth, 0)) : 1;
+  return b.bound && t.width > 0 && t.height > 0 && depth > 0 &&
+         t.texels.size() >= 4 * faces * depth * static_cast<size_t>(t.width) *
+                                static_cast<size_t>(t.height);
+}
+
+struct Image {
+  std::unique_ptr<gl::FloatTexture> texture;
+  glm::vec4 size{1}, mode{0}, is_signed{0};
+};
+
+}  // namespace
+
+struct GlEngines::State {
+  std::unique_ptr<gl::GlContext> context;
+  std::unique_ptr<gl::ProgramCache> cache;
+  std::unique_ptr<gl::PassRunner> runner;
+  std::vector<std::unique_ptr<gl::FloatTexture>> pool;  // free register-sized textures
+
+  std::unique_ptr<gl::FloatTexture> Take(int w, int h, std::string* reason) {
+    for (size_t i = 0; i < pool.size(); ++i) {
+      if (pool[i]->width() == w && pool[i]->height() == h) {
+        auto t = std::move(pool[i]);
+        pool.erase(pool.begin() + static_cast<std::ptrdiff_t>(i));
+        return t;
+      }
+    }
+    return gl::FloatTexture::Create(*context, w, h, reason);
+  }
+  void Give(std::unique_ptr<gl::FloatTexture> t) {
+    if (t && pool.size() < 64) pool.push_back(std::move(t));
+  }
+};
+
+namespace {
+
+// Everything one run binds: the register textures (current values), TC planes, images, state.
+class RunTextures {
+ public:
+  RunTextures(GlEngines::State* s, const RunRequest& r, const CpuInputs& in)
+      : m_s(s), m_r(r), m_in(in), m_w(in.width), m_h(in.height) {}
+  ~RunTextures() {
+    for (auto& [key, t] : m_registers) m_s->Give(std::move(t));
+    for (auto& [key, t] : m_texcoords) m_s->Give(std::move(t));
+    m_s->Give(std::move(m_state));
+  }
+
+  // The current texture of a register: v# uploaded, r#/t# zero until a stage writes them.
+  gl::FloatTexture* Register(const ps1x::Register& reg, std::string* reason) {
+    auto& t = m_registers[Key(reg)];
+    if (!t) {
+      t = m_s->Take(m_w, m_h, reason);
+      if (!t) return nullptr;
+      if (reg.file == RegFile::kColor)
+        t->Upload(ColorPlane(m_r, reg.index));
+      else
+        t->Fill(glm::vec4(0));
+    }
+    return t.get();
+  }
+  bool HasRegister(const ps1x::Register& reg) const { return m_registers.count(Key(reg)) > 0; }
+  void Replace(const ps1x::Register& reg, std::unique_ptr<gl::FloatTexture> t) {
+    auto& slot = m_registers[Key(reg)];
+    m_s->Give(std::move(slot));
+    slot = std::move(t);
+  }
+  std::vector<ps1x::Register> Temps() const {
+    std::vector<ps1x::Register> out;
+    for (const auto& [key, t] : m_registers)
+      if (key / 16 == static_cast<int>(RegFile::kTemp)) out.push_back({RegFile::kTemp, key % 16});
+    return out;
+  }
+
+  gl::FloatTexture* Texcoord(int k, std::string* reason) {
+    auto& t = m_texcoords[k];
+    if (!t) {
+      t = m_s->Take(m_w, m_h, reason);
+      if (!t) return nullptr;
+      t->Upload(TexcoordPlane(m_r, k));
+    }
+    return t.get();
+  }
+
+  const Image* StageImage(int m, std::string* reason) {
+    Image& im = m_images[m];
+    if (!im.texture) {
+      const StageBinding& b = m_r.inputs->stages[static_cast<size_t>(m)];
+      int w = 1, h = 1;
+      std::vector<glm::vec4> texels = gl::TexelStack(b.texture, b.bound, &w, &h, &im.size);
+      im.texture = gl::FloatTexture::Create(*m_s->context, w, h, reason);
+      if (!im.texture) return nullptr;
+      im.texture->Upload(texels);
+      if (HasTexels(b)) {
+        const int type = b.texture.type == TextureType::kCube     ? 1
+                         : b.texture.type == TextureType::kVolume ? 2
+                                                                  : 0;
+        im.mode = glm::vec4(b.sampler.wrap == Wrap::kWrap ? 1 : 0,
+                            b.sampler.filter == Filter::kLinear ? 1 : 0, type, 0);
+        const std::array<bool, 4> sg = gl::SignedChannels(b.texture.format);
+        im.is_signed = glm::vec4(sg[0], sg[1], sg[2], sg[3]);
+      }
+      // Otherwise: 1x1 opaque black, unsigned, nearest (ps1x-reference.md 2.4).
+    }
+    return &im;
+  }
+
+  gl::FloatTexture* State(std::string* reason) {
+    if (!m_state) {
+      m_state = m_s->Take(m_w, m_h, reason);
+      if (m_state) m_state->Fill(glm::vec4(0));
+    }
+    return m_state.get();
+  }
+  bool HasState() const { return m_state != nullptr; }
+  void ReplaceState(std::unique_ptr<gl::FloatTexture> t) {
+    m_s->Give(std::move(m_state));
+    m_state = std::move(t);
+  }
+
+  // Binds every input of `io` into `pass`. false and a reason when a texture cannot be made.
+  bool Bind(const StageInterface& io, gl::Pass* pass, std::string* reason) {
+    for (const ps1x::Register& reg : io.textures) {
+      gl::FloatTexture* t = Register(reg, reason);
+      if (!t) return false;
+      pass->inputs.push_back({codegen::SamplerName(reg), t});
+    }
+    for (const ps1x::Register& reg : io.constants)
+      pass->uniforms.push_back({codegen::UniformName(reg),
+                                m_in.constants[static_cast<size_t>(std::clamp(reg.index, 0, 7))]});
+    for (int b : io.bump_stages)
+      pass->uniforms.push_back(
+          {codegen::BumpUniformName(b), m_in.bem[static_cast<size_t>(std::clamp(b, 0, 5))]});
+    for (int k : io.texcoords) {
+      gl::FloatTexture* t = Texcoord(k, reason);
+      if (!t) return false;
+      pass->inputs.push_back({codegen::TexcoordSampler(k), t});
+    }
+    for (int m : io.images) {
+      const Image* im = StageImage(m, reason);
+      if (!im) return false;
+      pass->inputs.push_back({codegen::ImageSampler(m), im->texture.get(), false});
+      pass->uniforms.push_back({codegen::ImageUniform(m, "size"), im->size});
+      pass->uniforms.push_back({codegen::ImageUniform(m, "mode"), im->mode});
+      pass->uniforms.push_back({codegen::ImageUniform(m, "signed"), im->is_signed});
+    }
+    for (int m : io.bumpenv) {
+      const BumpEnv& b = m_r.inputs->stages[static_cast<size_t>(m)].bumpenv;
+      pass->uniforms.push_back({codegen::BumpEnvUniform(m), glm::vec4(b.m00, b.m01, b.m10, b.m11)});
+    }
+    for (int m : io.luminance) {
+      const BumpEnv& b = m_r.inputs->stages[static_cast<size_t>(m)].bumpenv;
+      pass->uniforms.push_back({codegen::LuminanceUniform(m), glm::vec4(b.lscale, b.loffset, 0, 0)});
+    }
+    if (io.state_output >= 0) {
+      gl::FloatTexture* t = State(reason);
+      if (!t) return false;
+      pass->inputs.push_back({codegen::kStateSampler, t});
+    }
+    return true;
+  }
+
+ private:
+  GlEngines::State* m_s;
+  const RunRequest& m_r;
+  const CpuInputs& m_in;
+  int m_w, m_h;
+  std::map<int, std::unique_ptr<gl::FloatTexture>> m_registers;
+  std::map<int, std::unique_ptr<gl::FloatTexture>> m_texcoords;
+  std::map<int, Image> m_images;
+  std::unique_ptr<gl::FloatTexture> m_state;
+};
+
+// Per channel, over the covered pixels: flags 1 = saturated, 2 = clipped (a stage's flags
+// output).
+void AddFlags(const std::vector<glm::vec4>& flags, const std::vector<uint8_t>& covered,
+              ChannelCounts* counts) {
+  for (size_t i = 0; i < flags.size(); ++i) {
+    if (!covered[i]) continue;
+    for (int c = 0; c < 4; ++c) {
+      const int v = static_cast<int>(flags[i][c]);
+      counts->saturated[static_cast<size_t>(c)] += v & 1;
+      counts->clipped[static_cast<size_t>(c)] += (v >> 1) & 1;
+    }
+  }
+}
+
+bool HasOp(const Program& program, const Plan& plan, bool (*pred)(Opcode)) {
+  for (const Stage& st : plan.stages) {
+    if (!st.live) continue;
+    for (int i : st.instructions)
+      if (pred(program.instructions[static_cast<size_t>(i)].op)) return true;
+  }
+  return false;
+}
+bool IsKill(Opcode op) {
+  return op == Opcode::kTexkill;
+}
+bool IsDepth(Opcode op) {
+  return op == Opcode::kTexdepth || op == Opcode::kTexm3x2depth;
+}
+
+// r0, killed and depth from the final images: the background where uncovered or killed.
+void Finish(const CpuInputs& in, const std::vector<glm::vec4>& r0,
+            const std::vector<glm::vec4>* state, bool has_kill, bool has_depth, RunResult* res) {
+  const size_t n = in.covered.size();
+  res->r0.reg = Register{RegFile::kTemp, 0};
+  res->r0.mask = kMaskAll;
+  res->r0.width = in.width;
+  res->r0.height = in.height;
+  res->r0.values.assign(n, in.background);
+  if (has_kill) res->killed.assign(n, 0);
+  if (has_depth) res->depth.assign(n, 0.0f);
+  for (size_t i = 0; i < n; ++i) {
+    if (!in.covered[i]) continue;
+    const bool killed = state && (*state)[i].x > 0.5f;
+    if (has_kill && killed) res->killed[i] = 1;
+    if (has_depth && state && (*state)[i].z > 0.5f) res->depth[i] = (*state)[i].y;
+    if (!killed) res->r0.values[i] = r0[i];
+  }
+}
+
+}  // namespace
+
+GlEngines::GlEngines(BackendKind backend) : m_backend(backend) {}
+GlEngines::~GlEngines() {
+  if (m_state) {
+    // Textures and programs belong to the context: release them first.
+    m_state->pool.clear();
+    m_state->runner.reset();
+    m_state->cache.reset();
+  }
+}
+
+std::string GlEngines::RendererDescription() const {
+  if (!m_state || !m_state->context) return {};
+  return m_state->context->info().renderer + " " + m_state->context->info().version;
+}
+int GlEngines::ProgramsCompiled() const {
+  return m_state && m_state->cache ? m_state->cache->stats().compiles : 0;
+}
+int GlEngines::CacheHits() const {
+  return m_state && m_state->cache ? m_state->cache->stats().hits : 0;
+}
+size_t GlEngines::CachedPrograms() const {
+  return m_state && m_state->cache ? m_state->cache->size() : 0;
+}
+
+std::optional<RunOutput> GlEngines::Run(EngineKind engine, const RunRequest& r,
+                                        std::string* reason) {
+  if (!m_state) {
+    auto state = std::make_unique<State>();
+    const gl::Backend backend =
+        m_backend == BackendKind::kEgl ? gl::Backend::kEgl : gl::Backend::kOsMesa;
+    state->context = gl::CreateContext(backend, reason);
+    if (!state->context) return std::nullopt;
+    state->cache = std::make_unique<gl::ProgramCache>(*state->context);
+    state->runner = std::make_unique<gl::PassRunner>(*state->context, state->cache.get());
+    m_state = std::move(state);
+  }
+  State& s = *m_state;
+  std::string why_local;
+  if (!s.context->MakeCurrent(&why_local)) {
+    *reason = why_local;
+    return std::nullopt;
+  }
+  const Profile& profile = *r.profile;
+  if (!gl::GlArithmeticExact(profile, reason)) return std::nullopt;
+  if (!profile.IsFloat() && (profile.range_max > 64 * profile.grid_denominator ||
+                             profile.range_min < -64 * profile.grid_denominator)) {
+    *reason = fmt::format(
+        "profile {}: the GL texture stages store reals exactly only inside [-64, 64]", profile.name);
+    return std::nullopt;
+  }
+  if (r.inputs->pixels.width <= 0 || r.inputs->pixels.height <= 0) {
+    *reason = "the run has no pixels";
+    return std::nullopt;
+  }
+  const gl::CompileStats before = s.cache->stats();
+  const CpuInputs in = ConvertInputs(r);
+  const Program& program = *r.program;
+  const Plan& plan = *r.plan;
+  const int version = program.version.Number();
+  const bool has_kill = HasOp(program, plan, IsKill);
+  const bool has_depth = HasOp(program, plan, IsDepth);
+  const std::string vertex = gl::FullScreenVertexShader();
+  RunOutput out;
+  RunResult& res = out.result;
+  res.width = in.width;
+  res.height = in.height;
+  res.grid_denominator = profile.grid_denominator;
+  RunTextures run(&s, r, in);
+  // The sampler state of every stage, baked into the texture stages' text (texture_emitter.h).
+  codegen::SamplerKeys keys{};
+  for (size_t m = 0; m < keys.size(); ++m) {
+    const StageBinding& b = r.inputs->stages[m];
+    if (!HasTexels(b)) continue;  // opaque black: 1x1, nearest
+    keys[m].wrap = b.sampler.wrap == Wrap::kWrap;
+    keys[m].linear = b.sampler.filter == Filter::kLinear;
+    keys[m].type = b.texture.type == TextureType::kCube     ? 1
+                   : b.texture.type == TextureType::kVolume ? 2
+                                                            : 0;
+  }
+
+  auto program_for = [&](const std::string& fragment, const std::string& what)
+      -> const gl::GlProgram* {
+    std::string log;
+    const gl::GlProgram* p = s.cache->Get(vertex, fragment, &log);
+    if (!p) *reason = fmt::format("{}: {}", what, log);
+    return p;
+  };
+
+  if (engine == EngineKind::kFused) {
+    codegen::FusedShader fused;
+    if (!codegen::EmitFused(program, plan, profile, &fused, reason, &keys)) return std::nullopt;
+    const gl::GlProgram* p = program_for(fused.fragment, "fused program");
+    if (!p) return std::nullopt;
+    gl::Pass pass;
+    pass.program = p;
+    pass.finish = true;
+    if (!run.Bind(fused.io, &pass, reason)) return std::nullopt;
+    pass.uniforms.push_back({codegen::kFusedOneUniform, glm::vec4(1)});
+    std::array<std::unique_ptr<gl::FloatTexture>, codegen::kFusedOutputs> outputs;
+    for (auto& t : outputs) {
+      t = s.Take(in.width, in.height, reason);
+      if (!t) return std::nullopt;
+      pass.outputs.push_back(t.get());
+    }
+    if (!s.runner->Run(pass, reason)) return std::nullopt;
+    const auto sat = outputs[codegen::kFusedSaturated]->Read();
+    const auto clip = outputs[codegen::kFusedClipped]->Read();
+    const auto state = outputs[codegen::kFusedState]->Read();
+    for (size_t i = 0; i < in.covered.size(); ++i) {
+      if (!in.covered[i]) continue;
+      for (size_t c = 0; c < 4; ++c) {
+        res.totals.saturated[c] += static_cast<int64_t>(sat[i][static_cast<int>(c)]);
+        res.totals.clipped[c] += static_cast<int64_t>(clip[i][static_cast<int>(c)]);
+      }
+    }
+    Finish(in, outputs[codegen::kFusedR0]->Read(), &state, has_kill, has_depth, &res);
+    for (auto& t : outputs) s.Give(std::move(t));
+  } else {
+    const size_t boundary = PhaseBoundary(program);
+    bool alpha_lost = false;
+    for (const Stage& stage : plan.stages) {
+      if (!stage.live) continue;
+      if (!alpha_lost && !stage.instructions.empty() &&
+          static_cast<size_t>(stage.instructions[0]) > boundary) {
+        // ps1x-reference.md 2.5: every r#.a is 0 after `phase`: one copy pass per r# held.
+        alpha_lost = true;
+        const gl::GlProgram* p = program_for(
+            gl::FragmentPrelude(profile) + std::string(gl::GlslFile("phase.frag")), "phase");
+        if (!p) return std::nullopt;
+        for (const Register& reg : run.Temps()) {
+          auto target = s.Take(in.width, in.height, reason);
+          if (!target) return std::nullopt;
+          gl::Pass pass;
+          pass.program = p;
+          pass.inputs.push_back({"ps_src", run.Register(reg, reason)});
+          pass.outputs.push_back(target.get());
+          if (!s.runner->Run(pass, reason)) return std::nullopt;
+          run.Replace(reg, std::move(target));
+        }
+      }
+      codegen::StageShader shader;
+      if (!codegen::EmitStage(program, stage, profile, &shader, reason, &keys))
+        return std::nullopt;
+      const gl::GlProgram* p = program_for(shader.fragment, fmt::format("stage {}", stage.index));
+      if (!p) return std::nullopt;
+      gl::Pass pass;
+      pass.program = p;
+      pass.finish = true;
+      if (!run.Bind(shader.io, &pass, reason)) return std::nullopt;
+      const size_t count = shader.io.outputs.size() + 1 + (shader.io.state_output >= 0 ? 1 : 0);
+      std::vector<std::unique_ptr<gl::FloatTexture>> outputs;
+      for (size_t i = 0; i < count; ++i) {
+        outputs.push_back(s.Take(in.width, in.height, reason));
+        if (!outputs.back()) return std::nullopt;
+        pass.outputs.push_back(outputs.back().get());
+      }
+      StageResult sr;
+      sr.stage = stage.index;
+      sr.instructions = stage.instructions;
+      if (!s.runner->Run(pass, reason, &sr.milliseconds)) return std::nullopt;
+      AddFlags(outputs[static_cast<size_t>(shader.io.flags_output)]->Read(), in.covered,
+               &sr.counts);
+      for (size_t i = 0; i < shader.io.outputs.size(); ++i) {
+        const Register& reg = shader.io.outputs[i];
+        if (r.options.keep_stage_images) {
+          uint8_t mask = 0;
+          for (int index : stage.instructions) {
+            const Instruction& ins = program.instructions[static_cast<size_t>(index)];
+            if (codegen::WritesRegister(ins) && ins.dst->reg == reg)
+              mask |= codegen::WrittenMask(ins, version);
+          }
+          RegisterImage im;
+          im.reg = reg;
+          im.mask = mask;
+          im.width = in.width;
+          im.height = in.height;
+          im.values = outputs[i]->Read();
+          // The reference's images hold the written channels of covered pixels, 0 elsewhere.
+          for (size_t px = 0; px < im.values.size(); ++px)
+            for (int c = 0; c < 4; ++c)
+              if (!in.covered[px] || !(mask >> c & 1)) im.values[px][c] = 0;
+          sr.written.push_back(std::move(im));
+        }
+        run.Replace(reg, std::move(outputs[i]));
+      }
+      if (shader.io.state_output >= 0)
+        run.ReplaceState(std::move(outputs[static_cast<size_t>(shader.io.state_output)]));
+      s.Give(std::move(outputs[static_cast<size_t>(shader.io.flags_output)]));
+      for (size_t c = 0; c < 4; ++c) {
+        res.totals.saturated[c] += sr.counts.saturated[c];
+        res.totals.clipped[c] += sr.counts.clipped[c];
+      }
+      res.stages.push_back(std::move(sr));
+    }
+    std::vector<glm::vec4> r0(in.covered.size(), glm::vec4(0));
+    if (run.HasRegister({RegFile::kTemp, 0})) r0 = run.Register({RegFile::kTemp, 0}, reason)->Read();
+    if (!alpha_lost && boundary < program.instructions.size())
+      for (glm::vec4& v : r0) v.w = 0;
+    std::vector<glm::vec4> state;
+    if (run.HasState()) state = run.State(reason)->Read();
+    Finish(in, r0, run.HasState() ? &state : nullptr, has_kill, has_depth, &res);
+  }
+  const gl::CompileStats& after = s.cache->stats();
+  out.programs_compiled = after.compiles - before.compiles;
+  out.compile_milliseconds = after.cold_ms - before.cold_ms;
+  return out;
+}
+
+}  // namespace ps1x::engine

@@ -1,0 +1,44 @@
+// The GL engines of a Session (issue 4): multipass (one quantizing pass per live stage, every
+// stage's registers and counters read back) and fused (the whole shader in one pass). Both
+// take their inputs converted once on the CPU with the reference's own functions
+// (docs/arithmetic.md "Inputs") and return the RunResult the reference returns, bit for bit.
+//
+// What fused cannot report: per-stage images and per-stage counters. Its RunResult has no
+// stages; r0, killed, depth and the totals are exact (each pixel counts how many stages clipped
+// or saturated each channel, summed on the CPU).
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "engine/engine.h"
+
+namespace ps1x::engine {
+
+class GlEngines {
+ public:
+  explicit GlEngines(BackendKind backend);
+  ~GlEngines();
+  GlEngines(const GlEngines&) = delete;
+  GlEngines& operator=(const GlEngines&) = delete;
+
+  // The context is created on the first call (the session's backend); nullopt and a reason
+  // naming what is missing when it cannot be.
+  std::optional<RunOutput> Run(EngineKind engine, const RunRequest& request, std::string* reason);
+  // GL_RENDERER and GL_VERSION; empty before the first run.
+  std::string RendererDescription() const;
+  // Program cache counters over the session (cold = compiles, warm = hits); zero before the
+  // first run.
+  int ProgramsCompiled() const;
+  int CacheHits() const;
+  size_t CachedPrograms() const;
+
+  struct State;
+
+ private:
+  BackendKind m_backend;
+  std::unique_ptr<State> m_state;
+};
+
+}  // namespace ps1x::engine
