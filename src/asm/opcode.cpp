@@ -21,7 +21,9 @@ bool EqualNoCase(std::string_view a, std::string_view b) {
 }
 }  // namespace
 
-const OpcodeInfo& Info(Opcode op) { return kTable[static_cast<int>(op)]; }
+const OpcodeInfo& Info(Opcode op) {
+  return kTable[static_cast<int>(op)];
+}
 
 std::optional<Opcode> LookupOpcode(std::string_view mnemonic) {
   for (const auto& row : kTable)

@@ -15,6 +15,7 @@ enum class OpKind {
   kNop,      // nop: zero slots
 };
 
+// clang-format off
 // X(enum, mnemonic, kind, sources, has_dst, min_version, max_version)
 // `sources` counts register operands after the destination (def's four floats are not sources).
 #define PS1X_OPCODES(X)                                                                   \
@@ -56,6 +57,7 @@ enum class OpKind {
   X(kTexld, "texld", kTexture, 1, true, 14, 14)                                           \
   X(kTexcrd, "texcrd", kTexture, 1, true, 14, 14)                                         \
   X(kTexdepth, "texdepth", kTexture, 0, true, 14, 14)
+// clang-format on
 
 enum class Opcode {
 #define PS1X_OPCODE_ENUM(e, name, kind, nsrc, dst, vmin, vmax) e,

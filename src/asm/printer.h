@@ -7,10 +7,10 @@
 
 namespace ps1x {
 
-std::string RegisterName(const Register& r);             // "r0", "t3", "c7", "v1"
-std::string MaskSuffix(uint8_t mask);                     // "" for full, ".rgb", ".a", ".rba"
-std::string SourceText(const Source& s);                  // "-r0_bx2.a"
-std::string InstructionText(const Instruction& ins);      // "+mul_x4_sat r0.a, r0.a, r0.a"
-std::string Print(const Program& p);                      // whole shader, one instruction a line
+std::string RegisterName(const Register& r);          // "r0", "t3", "c7", "v1"
+std::string MaskSuffix(uint8_t mask);                 // "" for full, ".rgb", ".a", ".rba"
+std::string SourceText(const Source& s);              // "-r0_bx2.a"
+std::string InstructionText(const Instruction& ins);  // "+mul_x4_sat r0.a, r0.a, r0.a"
+std::string Print(const Program& p);                  // whole shader, one instruction a line
 
 }  // namespace ps1x

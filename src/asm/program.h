@@ -66,8 +66,9 @@ struct Source {
   uint8_t mods = 0;
   Selector selector = Selector::kNone;
   TexSwizzle swizzle = TexSwizzle::kNone;
-  SourceLoc loc;           // of the register token (after any leading '-' or '1-')
-  SourceLoc modifier_loc;  // of the first modifier token ('-', '1-' or the first '_suffix'); 0 if none
+  SourceLoc loc;  // of the register token (after any leading '-' or '1-')
+  SourceLoc
+      modifier_loc;  // of the first modifier token ('-', '1-' or the first '_suffix'); 0 if none
   SourceLoc selector_loc;  // of the '.' selector; 0 if none
 };
 
@@ -81,16 +82,16 @@ struct Dest {
 
 struct Instruction {
   Opcode op = Opcode::kNop;
-  bool coissue = false;      // line starts with '+': second half of a co-issued pair
-  int shift = 0;             // result scale as a power of two: _x2 = 1, _x4 = 2, _x8 = 3, _d2 = -1 ...
-  bool saturate = false;     // _sat
-  std::optional<Dest> dst;   // the written (or, for texkill, tested) register
+  bool coissue = false;   // line starts with '+': second half of a co-issued pair
+  int shift = 0;          // result scale as a power of two: _x2 = 1, _x4 = 2, _x8 = 3, _d2 = -1 ...
+  bool saturate = false;  // _sat
+  std::optional<Dest> dst;  // the written (or, for texkill, tested) register
   std::vector<Source> srcs;
   std::array<float, 4> def_values{};  // def only, exactly as written (clamping is the validator's)
   std::array<SourceLoc, 4> def_locs{};
-  SourceLoc loc;             // of the mnemonic (or of the '+')
-  SourceLoc modifier_loc;    // of the first instruction modifier, 0 if none
-  std::string text;          // the source line as written, trimmed, for comments in emitted GLSL
+  SourceLoc loc;           // of the mnemonic (or of the '+')
+  SourceLoc modifier_loc;  // of the first instruction modifier, 0 if none
+  std::string text;        // the source line as written, trimmed, for comments in emitted GLSL
 };
 
 struct Program {

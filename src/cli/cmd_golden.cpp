@@ -6,18 +6,17 @@
 //     pass), 1 any fail, 2 usage or input error (missing case, corrupt case.json, no reference).
 //   update: re-render and rewrite the references that changed, with provenance. Exit 1 if
 //     anything changed (so that an update is always reviewed), 0 if nothing did, 2 on errors.
+#include <fmt/format.h>
 #include <unistd.h>
 
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <fmt/format.h>
-#include <nlohmann/json.hpp>
 
 #include "cli/commands.h"
 #include "engine/engine.h"
@@ -60,8 +59,8 @@ std::string Resolve(const GoldenFlags& f, Resolved* out) {
   std::optional<engine::BackendKind> b = engine::ParseBackend(f.backend);
   if (!b) return fmt::format("--backend: expected osmesa or egl, found '{}'", f.backend);
   out->backend = *b;
-  if (!f.variant.empty() && (f.variant.find('/') != std::string::npos || f.variant == "." ||
-                             f.variant == ".."))
+  if (!f.variant.empty() &&
+      (f.variant.find('/') != std::string::npos || f.variant == "." || f.variant == ".."))
     return fmt::format("--variant: expected a folder name, found '{}'", f.variant);
   if (!f.cases.empty()) {
     out->names = f.cases;
@@ -70,7 +69,8 @@ std::string Resolve(const GoldenFlags& f, Resolved* out) {
   std::string why;
   std::optional<std::vector<std::string>> all = golden::ListCases(f.root, &why);
   if (!all) return why;
-  if (all->empty()) return fmt::format("--root: no golden cases (folders with case.json) in '{}'", f.root);
+  if (all->empty())
+    return fmt::format("--root: no golden cases (folders with case.json) in '{}'", f.root);
   out->names = *all;
   return {};
 }
@@ -122,7 +122,8 @@ int CheckCommand(const GoldenFlags& f) {
       golden::CheckOptions options;
       options.artifacts_dir = (fs::path(artifacts_root) / name).string();
       options.always_write_artifacts = !f.report.empty();
-      o = golden::CheckCase(*c, r.engine.value_or(c->engine), session, golden::ParseRunArgs, options);
+      o = golden::CheckCase(*c, r.engine.value_or(c->engine), session, golden::ParseRunArgs,
+                            options);
     }
     progress.Clear();
     if (o.input_error) {
@@ -155,12 +156,13 @@ int CheckCommand(const GoldenFlags& f) {
   std::string report_page;
   if (!f.report.empty()) {
     ReportInfo info;
-    info.properties = {{"ps1x", PS1X_VERSION},
-                       {"engine", f.engine.empty() ? "per case" : f.engine},
-                       {"backend", std::string(engine::BackendName(r.backend))},
-                       {"renderer", session.RendererDescription().empty()
-                                        ? "(no GL run)" : session.RendererDescription()},
-                       {"root", f.root}};
+    info.properties = {
+        {"ps1x", PS1X_VERSION},
+        {"engine", f.engine.empty() ? "per case" : f.engine},
+        {"backend", std::string(engine::BackendName(r.backend))},
+        {"renderer",
+         session.RendererDescription().empty() ? "(no GL run)" : session.RendererDescription()},
+        {"root", f.root}};
     std::vector<ReportCase> rows;
     for (const golden::CaseOutcome& o : outcomes) rows.push_back(golden::ToReportCase(o));
     report_page = (fs::path(f.report) / "index.html").string();
@@ -173,12 +175,10 @@ int CheckCommand(const GoldenFlags& f) {
   if (f.json) {
     json cases = json::array();
     for (const golden::CaseOutcome& o : outcomes) cases.push_back(golden::OutcomeJson(o));
-    json summary{{"cases", cases},
-                 {"pass", passed},
-                 {"warn", warned},
-                 {"fail", failed},
-                 {"error", errors},
-                 {"report", report_page.empty() ? json(nullptr) : json(report_page)}};
+    json summary{
+        {"cases", cases},  {"pass", passed},
+        {"warn", warned},  {"fail", failed},
+        {"error", errors}, {"report", report_page.empty() ? json(nullptr) : json(report_page)}};
     fmt::print("{}\n", summary.dump(2));
   } else {
     fmt::print("golden check: {} case(s): {} pass, {} warn, {} fail, {} error{}\n", outcomes.size(),
@@ -214,9 +214,10 @@ int UpdateCommand(const GoldenFlags& f) {
       p.ps1x_version = PS1X_VERSION;
       p.backend = std::string(engine::BackendName(r.backend));
       p.renderer = session.RendererDescription();
-      p.command = fmt::format("ps1x golden update {} --engine {}{}{}", name, engine::EngineName(kind),
-                              kind == engine::EngineKind::kReference ? "" : " --backend " + p.backend,
-                              f.variant.empty() ? "" : " --variant " + f.variant);
+      p.command =
+          fmt::format("ps1x golden update {} --engine {}{}{}", name, engine::EngineName(kind),
+                      kind == engine::EngineKind::kReference ? "" : " --backend " + p.backend,
+                      f.variant.empty() ? "" : " --variant " + f.variant);
       u = golden::UpdateReferences(*c, f.variant, *render, kind, p, &why);
     }
     progress.Clear();
@@ -262,13 +263,15 @@ void AddCommonFlags(CLI::App* cmd, GoldenFlags* f) {
 }  // namespace
 
 void RegisterGoldenCommand(CLI::App& app, CliState& state) {
-  auto* golden = app.add_subcommand("golden", "Golden-image tests: check renders against "
-                                              "fixtures/golden, or update the references");
+  auto* golden = app.add_subcommand("golden",
+                                    "Golden-image tests: check renders against "
+                                    "fixtures/golden, or update the references");
   golden->require_subcommand(1);
   auto check_flags = std::make_shared<GoldenFlags>();
   auto* check = golden->add_subcommand(
-      "check", "Render each case and compare strictly with its references (exit 0 pass, 1 fail, "
-               "2 error)");
+      "check",
+      "Render each case and compare strictly with its references (exit 0 pass, 1 fail, "
+      "2 error)");
   AddCommonFlags(check, check_flags.get());
   check->add_option("--report", check_flags->report,
                     "Write an HTML page (DIR/index.html) with expected | actual | diff per case");
@@ -276,8 +279,9 @@ void RegisterGoldenCommand(CLI::App& app, CliState& state) {
 
   auto update_flags = std::make_shared<GoldenFlags>();
   auto* update = golden->add_subcommand(
-      "update", "Re-render and rewrite changed references with provenance (exit 1 if anything "
-                "changed: review it)");
+      "update",
+      "Re-render and rewrite changed references with provenance (exit 1 if anything "
+      "changed: review it)");
   AddCommonFlags(update, update_flags.get());
   update->add_option("--variant", update_flags->variant,
                      "Write ref/variants/NAME instead of ref/ (only where measured differences "

@@ -1,5 +1,6 @@
 // `ps1x profiles [--json]`: the built-in hardware profiles and what each assumes.
 #include <fmt/format.h>
+
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.h"
@@ -8,7 +9,8 @@
 namespace ps1x::cli {
 
 void RegisterProfilesCommand(CLI::App& app, CliState& state) {
-  auto* cmd = app.add_subcommand("profiles", "List the built-in hardware profiles and their assumptions");
+  auto* cmd =
+      app.add_subcommand("profiles", "List the built-in hardware profiles and their assumptions");
   auto json_out = std::make_shared<bool>(false);
   auto file = std::make_shared<std::string>();
   cmd->add_flag("--json", *json_out, "Print machine-readable JSON");
@@ -33,7 +35,8 @@ void RegisterProfilesCommand(CLI::App& app, CliState& state) {
     }
     for (const auto& p : list) {
       std::string versions;
-      for (int v : p.versions) versions += fmt::format("{}ps.{}.{}", versions.empty() ? "" : " ", v / 10, v % 10);
+      for (int v : p.versions)
+        versions += fmt::format("{}ps.{}.{}", versions.empty() ? "" : " ", v / 10, v % 10);
       fmt::print("{}\n  {}\n  versions: {}\n", p.name, p.summary, versions);
       if (p.IsFloat())
         fmt::print("  grid: none (32-bit float), range: unclamped\n");

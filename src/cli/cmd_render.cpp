@@ -1,14 +1,13 @@
 // `ps1x render SCENE.json`: the scene's objects through one engine, composed into one image,
 // with per-object dumps and, with --compare-exact, the error against exact pow and a banding
 // measure (issue 6).
+#include <fmt/format.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-
-#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.h"
@@ -72,23 +71,28 @@ int Run(const RenderFlags& f) {
     char x = 0;
     if (std::sscanf(f.size.c_str(), "%d%c%d", &w, &x, &h) != 3 || x != 'x' || w < 1 || h < 1 ||
         w > 8192 || h > 8192)
-      return UsageError(fmt::format("--size: expected WxH with each side 1..8192, found '{}'", f.size));
+      return UsageError(
+          fmt::format("--size: expected WxH with each side 1..8192, found '{}'", f.size));
     scene->width = w;
     scene->height = h;
   }
   std::string engine_name = f.engine.empty() ? scene->engine : f.engine;
   auto engine = engine::ParseEngine(engine_name);
   if (!engine)
-    return UsageError(fmt::format("--engine: expected reference, multipass or fused, found '{}'", engine_name));
+    return UsageError(
+        fmt::format("--engine: expected reference, multipass or fused, found '{}'", engine_name));
   auto backend = engine::ParseBackend(f.backend);
-  if (!backend) return UsageError(fmt::format("--backend: expected osmesa or egl, found '{}'", f.backend));
+  if (!backend)
+    return UsageError(fmt::format("--backend: expected osmesa or egl, found '{}'", f.backend));
   if (!f.output.empty()) {
     std::string ext = fs::path(f.output).extension().string();
     if (ext != ".png" && ext != ".exr" && ext != ".tif" && ext != ".tiff")
-      return UsageError(fmt::format("-o: expected a .png, .tif or .exr file, found '{}'", f.output));
+      return UsageError(
+          fmt::format("-o: expected a .png, .tif or .exr file, found '{}'", f.output));
   }
   if (!f.dump.empty() && fs::exists(f.dump) && !f.force)
-    return UsageError(fmt::format("--dump: '{}' already exists (use --force to write into it)", f.dump));
+    return UsageError(
+        fmt::format("--dump: '{}' already exists (use --force to write into it)", f.dump));
 
   scene::RenderOptions options;
   options.build.profile = f.profile;
@@ -117,10 +121,15 @@ int Run(const RenderFlags& f) {
   for (size_t j = 0; j < render->jobs.jobs.size(); ++j) {
     const auto& job = render->jobs.jobs[j];
     const auto& out = render->outputs[j];
-    json o{{"index", job.object}, {"name", job.name}, {"profile", job.profile.name},
-           {"shader", job.shader_origin}, {"covered_pixels", job.covered},
-           {"stages", out.result.stages.size()}, {"textures", job.textures_built},
-           {"milliseconds", out.milliseconds}, {"totals", engine::CountsJson(out.result.totals)}};
+    json o{{"index", job.object},
+           {"name", job.name},
+           {"profile", job.profile.name},
+           {"shader", job.shader_origin},
+           {"covered_pixels", job.covered},
+           {"stages", out.result.stages.size()},
+           {"textures", job.textures_built},
+           {"milliseconds", out.milliseconds},
+           {"totals", engine::CountsJson(out.result.totals)}};
     if (f.compare_exact && job.generated_phong) {
       scene::Banding b = scene::MeasureBanding(render->jobs, job.object, render->image, exact);
       double max_err = 0, sum = 0;
@@ -129,32 +138,41 @@ int Run(const RenderFlags& f) {
         if (render->jobs.owner[p] != job.object) continue;
         for (int c = 0; c < 3; ++c) {
           // What an 8-bit target holds: the rendered value clamped to [0,1] (r200's range is +-8).
-          double e = std::fabs(std::clamp(double(render->image[p][c]), 0.0, 1.0) - double(exact[p][c]));
+          double e =
+              std::fabs(std::clamp(double(render->image[p][c]), 0.0, 1.0) - double(exact[p][c]));
           max_err = std::max(max_err, e);
           sum += e;
         }
         ++n;
       }
-      o["banding"] = {{"highlight_pixels", b.highlight_pixels},
-                      {"distinct_levels", b.distinct_levels},
-                      {"distinct_levels_exact", b.distinct_levels_exact},
-                      {"level_ratio", b.distinct_levels_exact ? double(b.distinct_levels) / b.distinct_levels_exact : 0.0},
-                      {"largest_excess_step_8bit", b.largest_excess_step},
-                      {"mean_excess_step_8bit", b.mean_excess_step}};
-      o["error_vs_exact"] = {{"max", max_err}, {"max_8bit_steps", max_err * 255},
+      o["banding"] = {
+          {"highlight_pixels", b.highlight_pixels},
+          {"distinct_levels", b.distinct_levels},
+          {"distinct_levels_exact", b.distinct_levels_exact},
+          {"level_ratio",
+           b.distinct_levels_exact ? double(b.distinct_levels) / b.distinct_levels_exact : 0.0},
+          {"largest_excess_step_8bit", b.largest_excess_step},
+          {"mean_excess_step_8bit", b.mean_excess_step}};
+      o["error_vs_exact"] = {{"max", max_err},
+                             {"max_8bit_steps", max_err * 255},
                              {"mean", n ? sum / (3.0 * double(n)) : 0.0}};
     }
     objects.push_back(o);
     if (!f.dump.empty()) {
-      std::string dir = (fs::path(f.dump) / fmt::format("{:02d}_{}", job.object, Sanitize(job.name))).string();
+      std::string dir =
+          (fs::path(f.dump) / fmt::format("{:02d}_{}", job.object, Sanitize(job.name))).string();
       engine::DumpRequest req;
       req.program = &job.program;
       req.profile = &job.profile;
       req.run = &out.result;
-      req.extra = {{"scene", f.scene}, {"object", job.name}, {"shader", job.shader_origin},
-                   {"engine", engine::EngineName(*engine)}, {"backend", engine::BackendName(*backend)}};
+      req.extra = {{"scene", f.scene},
+                   {"object", job.name},
+                   {"shader", job.shader_origin},
+                   {"engine", engine::EngineName(*engine)},
+                   {"backend", engine::BackendName(*backend)}};
       std::string why = engine::WriteDump(dir, req, nullptr);
-      if (why.empty()) why = WriteFileAtomic((fs::path(dir) / "shader.psh").string(), job.shader_text);
+      if (why.empty())
+        why = WriteFileAtomic((fs::path(dir) / "shader.psh").string(), job.shader_text);
       if (!why.empty()) return UsageError(fmt::format("--dump: {}", why));
     }
   }
@@ -162,7 +180,8 @@ int Run(const RenderFlags& f) {
   if (!f.output.empty()) {
     bool exr = fs::path(f.output).extension() == ".exr";
     std::error_code ec;
-    if (fs::path(f.output).has_parent_path()) fs::create_directories(fs::path(f.output).parent_path(), ec);
+    if (fs::path(f.output).has_parent_path())
+      fs::create_directories(fs::path(f.output).parent_path(), ec);
     std::string why = WriteImage(f.output, ToImage(render->image, w, h, exr ? 4 : 3),
                                  exr ? PixelType::kFloat : PixelType::kUint8);
     if (!why.empty()) return UsageError(fmt::format("-o: {}", why));
@@ -175,7 +194,8 @@ int Run(const RenderFlags& f) {
       std::string heat = WithSuffix(f.output, "_error", ".png");
       std::string absd = WithSuffix(f.output, "_absdiff", ".png");
       if (why.empty() && diff) why = WriteDiffImages(*diff, absd, heat);
-      if (!why.empty() || !diff) return UsageError(fmt::format("--compare-exact: {}", why.empty() ? reason : why));
+      if (!why.empty() || !diff)
+        return UsageError(fmt::format("--compare-exact: {}", why.empty() ? reason : why));
       files["exact"] = exact_path;
       files["error_heatmap"] = heat;
       files["abs_diff"] = absd;
@@ -184,13 +204,20 @@ int Run(const RenderFlags& f) {
   }
   json skipped = json::array();
   for (int i : render->jobs.skipped) skipped.push_back(scene->objects[static_cast<size_t>(i)].name);
-  json summary{{"scene", f.scene}, {"width", w}, {"height", h},
-               {"engine", engine::EngineName(*engine)}, {"backend", engine::BackendName(*backend)},
-               {"renderer", session.RendererDescription()}, {"objects", objects},
-               {"skipped_objects", skipped}, {"milliseconds", render->milliseconds}, {"files", files}};
+  json summary{{"scene", f.scene},
+               {"width", w},
+               {"height", h},
+               {"engine", engine::EngineName(*engine)},
+               {"backend", engine::BackendName(*backend)},
+               {"renderer", session.RendererDescription()},
+               {"objects", objects},
+               {"skipped_objects", skipped},
+               {"milliseconds", render->milliseconds},
+               {"files", files}};
   if (!f.dump.empty()) {
     summary["dump"] = f.dump;
-    std::string why = WriteFileAtomic((fs::path(f.dump) / "render.json").string(), summary.dump(2) + "\n");
+    std::string why =
+        WriteFileAtomic((fs::path(f.dump) / "render.json").string(), summary.dump(2) + "\n");
     if (!why.empty()) return UsageError(fmt::format("--dump: {}", why));
   }
   if (f.json) {
@@ -198,17 +225,19 @@ int Run(const RenderFlags& f) {
   } else {
     fmt::print("rendered {} ({}x{}, {} objects, engine {}) in {:.0f} ms{}{}\n", f.scene, w, h,
                render->jobs.jobs.size(), engine::EngineName(*engine), render->milliseconds,
-               f.output.empty() ? "" : " -> " + f.output, f.dump.empty() ? "" : "; dumps in " + f.dump);
+               f.output.empty() ? "" : " -> " + f.output,
+               f.dump.empty() ? "" : "; dumps in " + f.dump);
     if (f.compare_exact)
       for (const auto& o : objects)
         if (o.contains("banding"))
-          fmt::print("  {:<32} highlight levels {:>4} (exact {:>4})  excess step max {:>3} mean {:.3f}  "
-                     "max error vs exact {:.4f}\n",
-                     o["name"].get<std::string>(), o["banding"]["distinct_levels"].get<int>(),
-                     o["banding"]["distinct_levels_exact"].get<int>(),
-                     o["banding"]["largest_excess_step_8bit"].get<int>(),
-                     o["banding"]["mean_excess_step_8bit"].get<double>(),
-                     o["error_vs_exact"]["max"].get<double>());
+          fmt::print(
+              "  {:<32} highlight levels {:>4} (exact {:>4})  excess step max {:>3} mean {:.3f}  "
+              "max error vs exact {:.4f}\n",
+              o["name"].get<std::string>(), o["banding"]["distinct_levels"].get<int>(),
+              o["banding"]["distinct_levels_exact"].get<int>(),
+              o["banding"]["largest_excess_step_8bit"].get<int>(),
+              o["banding"]["mean_excess_step_8bit"].get<double>(),
+              o["error_vs_exact"]["max"].get<double>());
   }
   return kExitOk;
 }
@@ -216,14 +245,17 @@ int Run(const RenderFlags& f) {
 }  // namespace
 
 void RegisterRenderCommand(CLI::App& app, CliState& state) {
-  auto* cmd = app.add_subcommand("render", "Render a JSON scene (geometry, lights, materials) offscreen");
+  auto* cmd =
+      app.add_subcommand("render", "Render a JSON scene (geometry, lights, materials) offscreen");
   auto f = std::make_shared<RenderFlags>();
   cmd->add_option("scene", f->scene, "Scene file (JSON; schema in README)")->required();
-  cmd->add_option("-o,--output", f->output, "Final image: .png/.tif (8-bit, as the target holds it) or .exr (exact)");
+  cmd->add_option("-o,--output", f->output,
+                  "Final image: .png/.tif (8-bit, as the target holds it) or .exr (exact)");
   cmd->add_option("--engine", f->engine, "reference | multipass | fused (default: the scene's)");
   cmd->add_option("--profile", f->profile, "Override every object's profile (name or .json)");
   cmd->add_option("--size", f->size, "Override the scene's output size, WxH");
-  cmd->add_option("--dump", f->dump, "Write every object's stage registers, manifest and contact sheet here");
+  cmd->add_option("--dump", f->dump,
+                  "Write every object's stage registers, manifest and contact sheet here");
   cmd->add_flag("--force", f->force, "Allow --dump into an existing folder");
   cmd->add_option("--backend", f->backend, "osmesa (default) | egl");
   cmd->add_flag("--compare-exact", f->compare_exact,

@@ -60,7 +60,8 @@ std::optional<engine::RunOutput> RunEngine(const RunOptions& o, const Program& p
     engine::RunRequest tr = request;
     tr.options.keep_stage_images = false;
     std::string ignored;
-    if (auto ref = session.Run(engine::EngineKind::kReference, tr, &ignored)) out->trace = ref->trace;
+    if (auto ref = session.Run(engine::EngineKind::kReference, tr, &ignored))
+      out->trace = ref->trace;
   }
   return out;
 }
@@ -341,7 +342,8 @@ int RunCommand(const RunFlags& flags) {
     dump.program = &program;
     dump.profile = &*profile;
     dump.run = &run;
-    dump.extra = {{"shader", o.shader}, {"engine", EngineName(o.engine)},
+    dump.extra = {{"shader", o.shader},
+                  {"engine", EngineName(o.engine)},
                   {"backend", BackendName(o.backend)}};
     std::string why = engine::WriteDump(o.dump, dump, &manifest);
     if (!why.empty()) return UsageError(fmt::format("--dump: {}", why));

@@ -2,9 +2,8 @@
 // prints them and chooses the exit code (design.md decision 6).
 #pragma once
 
-#include <string>
-
 #include <CLI/CLI.hpp>
+#include <string>
 
 #include "common/exit_code.h"
 

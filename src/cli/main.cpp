@@ -1,8 +1,8 @@
 // ps1x: the command-line entry point. Exit codes: 0 success, 1 check failed, 2 usage/input error.
+#include <fmt/format.h>
+
 #include <cstdio>
 #include <exception>
-
-#include <fmt/format.h>
 
 #include "cli/commands.h"
 

@@ -81,7 +81,8 @@ bool EmitFused(const Program& program, const Plan& plan, const Profile& profile,
     // ps1x-reference.md 2.5: every r#.a is 0 after `phase` (docs/arithmetic.md).
     w.Comment("phase: the alpha of every r# is lost");
     for (const Register& r : temps)
-      if (r.file == RegFile::kTemp) w.Line("{}.a = {}(0);", RegisterName(r), quantized ? "int" : "float");
+      if (r.file == RegFile::kTemp)
+        w.Line("{}.a = {}(0);", RegisterName(r), quantized ? "int" : "float");
     alpha_lost = true;
   };
   for (const Stage& stage : plan.stages) {

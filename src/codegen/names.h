@@ -19,7 +19,7 @@ std::string ImageSampler(int m);     // "ps_image1": stage 1's texels (gl/texel_
 // vec4 uniforms of stage m's image: "ps_image1_size" (W, H, D, faces), "_mode" (wrap, bilinear,
 // type, 0), "_signed" (1 where the channel is signed).
 std::string ImageUniform(int m, const char* what);
-std::string BumpEnvUniform(int m);  // "ps_bumpenv1": (M00, M01, M10, M11) as floats
+std::string BumpEnvUniform(int m);    // "ps_bumpenv1": (M00, M01, M10, M11) as floats
 std::string LuminanceUniform(int m);  // "ps_lum1": (LSCALE, LOFFSET, 0, 0)
 // The per-pixel state texture beside the registers: (killed, depth, has depth, 0).
 inline constexpr char kStateSampler[] = "ps_state";

@@ -46,12 +46,13 @@ void ReadInputs(GlslWriter* w, const StageInterface& io, const Profile& profile)
     w->Line("{} {} = {}({});", type, RegisterName(r), type, UniformName(r));
   for (int b : io.bump_stages)
     w->Line("{} {}_value = {}({});", type, BumpUniformName(b), type, BumpUniformName(b));
-  for (int k : io.texcoords) w->Line("vec4 {} = ps_fetch({});", TexcoordName(k), TexcoordSampler(k));
+  for (int k : io.texcoords)
+    w->Line("vec4 {} = ps_fetch({});", TexcoordName(k), TexcoordSampler(k));
   if (io.state_output >= 0) w->Line("vec4 state = ps_fetch({});", kStateSampler);
 }
 
-bool EmitStage(const Program& program, const Stage& stage, const Profile& profile,
-               StageShader* out, std::string* why, const SamplerKeys* keys) {
+bool EmitStage(const Program& program, const Stage& stage, const Profile& profile, StageShader* out,
+               std::string* why, const SamplerKeys* keys) {
   const int version = program.version.Number();
   StageInterface io;
   InstructionIo reads;

@@ -50,8 +50,8 @@ struct StageShader {
 // Expects a validated program and a stage of its plan (arithmetic or texture). false and a
 // reason for an instruction it cannot emit.
 // `keys` (optional): the sampler state baked into texture stages (texture_emitter.h).
-bool EmitStage(const Program& program, const Stage& stage, const Profile& profile,
-               StageShader* out, std::string* why, const SamplerKeys* keys = nullptr);
+bool EmitStage(const Program& program, const Stage& stage, const Profile& profile, StageShader* out,
+               std::string* why, const SamplerKeys* keys = nullptr);
 
 // Shared with the fused emitter: the uniform declarations of `io`'s inputs (registers,
 // constants, bem, TC, images, texbem, state), and main()'s first statements reading them into

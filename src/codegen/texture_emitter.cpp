@@ -23,27 +23,27 @@ struct TexRow {
   int pads;      // pad rows before it (texm3x2: 1, texm3x3: 2)
 };
 constexpr TexRow kTexOps[] = {
-    {Opcode::kTex, true, true, false, 0},            // t(m) = Sample(m, TC(m))
-    {Opcode::kTexcoord, true, false, false, 0},      // t(m) = clamp(TC(m).xyz, 0, 1), 1
-    {Opcode::kTexkill, true, false, false, 0},       // discard if TC(m).xyz < 0 (1.4: r(m))
-    {Opcode::kTexbem, true, true, true, 0},          // Sample(m, TC(m).uv + M t(n).rg)
-    {Opcode::kTexbeml, true, true, true, 0},         // texbem, rgb times the luminance
-    {Opcode::kTexreg2ar, false, true, true, 0},      // Sample(m, t(n).ar)
-    {Opcode::kTexreg2gb, false, true, true, 0},      // Sample(m, t(n).gb)
-    {Opcode::kTexreg2rgb, false, true, true, 0},     // Sample(m, t(n).rgb)
-    {Opcode::kTexm3x2pad, true, false, true, 0},     // u' = TC(m).xyz . t(n).rgb
-    {Opcode::kTexm3x2tex, true, true, true, 1},      // Sample(m, (u', v'))
-    {Opcode::kTexm3x2depth, true, false, true, 1},   // depth = u' / w'
-    {Opcode::kTexm3x3pad, true, false, true, 0},     // one row of the 3x3 matrix
-    {Opcode::kTexm3x3tex, true, true, true, 2},      // Sample(m, (u', v', w'))
-    {Opcode::kTexm3x3, true, false, true, 2},        // t(m) = (u', v', w', 1)
-    {Opcode::kTexm3x3spec, true, true, true, 2},     // Sample(m, reflect(E = c#))
-    {Opcode::kTexm3x3vspec, true, true, true, 2},    // Sample(m, reflect(E = TC.q))
-    {Opcode::kTexdp3, true, false, true, 0},         // t(m) = TC(m).xyz . t(n).rgb
-    {Opcode::kTexdp3tex, true, true, true, 0},       // Sample(m, (dot, 0, 0))
-    {Opcode::kTexld, false, true, false, 0},         // ps.1.4: Sample(m, t(n) or r(n))
-    {Opcode::kTexcrd, false, false, false, 0},       // ps.1.4: r(m) = t(n).xyz
-    {Opcode::kTexdepth, false, false, false, 0},     // ps.1.4: depth = r5.r / r5.g
+    {Opcode::kTex, true, true, false, 0},           // t(m) = Sample(m, TC(m))
+    {Opcode::kTexcoord, true, false, false, 0},     // t(m) = clamp(TC(m).xyz, 0, 1), 1
+    {Opcode::kTexkill, true, false, false, 0},      // discard if TC(m).xyz < 0 (1.4: r(m))
+    {Opcode::kTexbem, true, true, true, 0},         // Sample(m, TC(m).uv + M t(n).rg)
+    {Opcode::kTexbeml, true, true, true, 0},        // texbem, rgb times the luminance
+    {Opcode::kTexreg2ar, false, true, true, 0},     // Sample(m, t(n).ar)
+    {Opcode::kTexreg2gb, false, true, true, 0},     // Sample(m, t(n).gb)
+    {Opcode::kTexreg2rgb, false, true, true, 0},    // Sample(m, t(n).rgb)
+    {Opcode::kTexm3x2pad, true, false, true, 0},    // u' = TC(m).xyz . t(n).rgb
+    {Opcode::kTexm3x2tex, true, true, true, 1},     // Sample(m, (u', v'))
+    {Opcode::kTexm3x2depth, true, false, true, 1},  // depth = u' / w'
+    {Opcode::kTexm3x3pad, true, false, true, 0},    // one row of the 3x3 matrix
+    {Opcode::kTexm3x3tex, true, true, true, 2},     // Sample(m, (u', v', w'))
+    {Opcode::kTexm3x3, true, false, true, 2},       // t(m) = (u', v', w', 1)
+    {Opcode::kTexm3x3spec, true, true, true, 2},    // Sample(m, reflect(E = c#))
+    {Opcode::kTexm3x3vspec, true, true, true, 2},   // Sample(m, reflect(E = TC.q))
+    {Opcode::kTexdp3, true, false, true, 0},        // t(m) = TC(m).xyz . t(n).rgb
+    {Opcode::kTexdp3tex, true, true, true, 0},      // Sample(m, (dot, 0, 0))
+    {Opcode::kTexld, false, true, false, 0},        // ps.1.4: Sample(m, t(n) or r(n))
+    {Opcode::kTexcrd, false, false, false, 0},      // ps.1.4: r(m) = t(n).xyz
+    {Opcode::kTexdepth, false, false, false, 0},    // ps.1.4: depth = r5.r / r5.g
 };
 
 const TexRow* FindRow(Opcode op) {
@@ -88,7 +88,8 @@ std::string MaskLiteral(uint8_t mask) {
 std::string SourceReal(const Source& src) {
   return fmt::format("ps_tex_source({}, {}, {}, {}, {}, {})", RegisterName(src.reg),
                      Bool(src.mods & kModInvert), Bool(src.mods & kModBias),
-                     Bool(src.mods & kModBx2), Bool(src.mods & kModX2), Bool(src.mods & kModNegate));
+                     Bool(src.mods & kModBx2), Bool(src.mods & kModX2),
+                     Bool(src.mods & kModNegate));
 }
 
 // The float dot product TC(k).xyz . s.rgb, left to right (5.1; NVTS "floating-point dot").
@@ -118,7 +119,7 @@ bool WritesRegister(const Instruction& ins) {
 uint8_t WrittenMask(const Instruction& ins, int version) {
   if (!ins.dst) return 0;
   return version >= 14 || Info(ins.op).kind == OpKind::kArith ? ins.dst->mask
-                                                               : static_cast<uint8_t>(kMaskAll);
+                                                              : static_cast<uint8_t>(kMaskAll);
 }
 
 void CollectInstructionIo(const Program& program, int index, InstructionIo* io) {
@@ -189,9 +190,10 @@ void EmitTextureInstruction(GlslWriter* w, const Program& program, int index,
     mode = fmt::format("vec4({}.0, {}.0, {}.0, 0.0)", k.wrap ? 1 : 0, k.linear ? 1 : 0, k.type);
   }
   auto sample = [&](const std::string& coord) {
-    w->Line("PS_PRECISE vec4 v = vec4(ps_texel_to_register(ps_sample({}, {}, {}, {}), greaterThan({}, "
-            "vec4(0.5))));",
-            ImageSampler(m), ImageUniform(m, "size"), mode, coord, ImageUniform(m, "signed"));
+    w->Line(
+        "PS_PRECISE vec4 v = vec4(ps_texel_to_register(ps_sample({}, {}, {}, {}), greaterThan({}, "
+        "vec4(0.5))));",
+        ImageSampler(m), ImageUniform(m, "size"), mode, coord, ImageUniform(m, "signed"));
   };
   auto write = [&](const std::string& value) {
     w->Line("{} = ps_write_mask({}, {}, {});", out, out, value, mask);
@@ -206,9 +208,7 @@ void EmitTextureInstruction(GlslWriter* w, const Program& program, int index,
       sample(tc + ".xyz");
       write("v");
       break;
-    case Opcode::kTexcoord:
-      store(fmt::format("vec4(ps_clamp01({}.xyz), 1.0)", tc));
-      break;
+    case Opcode::kTexcoord: store(fmt::format("vec4(ps_clamp01({}.xyz), 1.0)", tc)); break;
     case Opcode::kTexkill: {
       // Any of xyz < 0 discards; the 4th is ignored (5.1, 11.6). 1.4 may test r(m) itself.
       const bool reg = version >= 14 && ins.dst->reg.file == RegFile::kTemp;
@@ -277,7 +277,8 @@ void EmitTextureInstruction(GlslWriter* w, const Program& program, int index,
       w->Line("PS_PRECISE float d = {};", DotTc(m, "s"));
       w->Line("PS_PRECISE vec3 n = vec3(dot0, dot1, d);");
       if (ins.op == Opcode::kTexm3x3spec)
-        w->Line("PS_PRECISE vec3 e = {}.xyz;", ins.srcs.size() > 1 ? real_of(ins.srcs[1].reg) : "vec4(0.0)");
+        w->Line("PS_PRECISE vec3 e = {}.xyz;",
+                ins.srcs.size() > 1 ? real_of(ins.srcs[1].reg) : "vec4(0.0)");
       else
         w->Line("PS_PRECISE vec3 e = vec3({}.w, {}.w, {}.w);", TexcoordName(std::max(m - 2, 0)),
                 TexcoordName(std::max(m - 1, 0)), tc);

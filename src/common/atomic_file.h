@@ -11,7 +11,8 @@ namespace ps1x {
 // extension-driven writers (OpenImageIO) pick the same format: "dir/.name.tmp12345.png".
 std::string TempPathFor(const std::string& target);
 
-// Writes `contents` to `path` atomically. Returns an empty string on success, else a one-line reason.
+// Writes `contents` to `path` atomically. Returns an empty string on success, else a one-line
+// reason.
 std::string WriteFileAtomic(const std::string& path, const std::string& contents);
 
 // Runs `write(temp_path)`, which returns an empty string on success or a reason; on success renames

@@ -1,8 +1,8 @@
 #include "common/diagnostic.h"
 
-#include <algorithm>
-
 #include <fmt/format.h>
+
+#include <algorithm>
 
 namespace ps1x {
 
@@ -42,7 +42,8 @@ std::string FormatDiagnostic(const Diagnostic& d, std::string_view source_text) 
   }
   if (start == std::string_view::npos || start > source_text.size()) return out;
   size_t end = source_text.find('\n', start);
-  std::string_view line = source_text.substr(start, end == std::string_view::npos ? end : end - start);
+  std::string_view line =
+      source_text.substr(start, end == std::string_view::npos ? end : end - start);
   if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
   std::string caret;
   int col = std::max(d.loc.col, 1);

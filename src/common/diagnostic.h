@@ -21,8 +21,8 @@ enum class Severity { kError, kWarning, kNote };
 
 struct Diagnostic {
   Severity severity = Severity::kError;
-  std::string code;     // "P001", "V004", ...: stable, documented in README
-  std::string file;     // file name as given by the user
+  std::string code;  // "P001", "V004", ...: stable, documented in README
+  std::string file;  // file name as given by the user
   SourceLoc loc;
   std::string message;  // says what was expected and what was found
 };

@@ -3,8 +3,8 @@
 
 namespace ps1x {
 enum ExitCode : int {
-  kExitOk = 0,          // success
-  kExitCheckFailed = 1, // the check failed: invalid shader, failed comparison, changed golden
-  kExitUsage = 2,       // usage or input error: bad flags, missing/corrupt file, impossible parameter
+  kExitOk = 0,           // success
+  kExitCheckFailed = 1,  // the check failed: invalid shader, failed comparison, changed golden
+  kExitUsage = 2,  // usage or input error: bad flags, missing/corrupt file, impossible parameter
 };
 }  // namespace ps1x

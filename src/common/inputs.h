@@ -6,10 +6,9 @@
 
 #include <array>
 #include <cstdint>
+#include <glm/vec4.hpp>
 #include <string>
 #include <vector>
-
-#include <glm/vec4.hpp>
 
 namespace ps1x {
 
@@ -60,16 +59,16 @@ struct StageBinding {
 // Per-pixel inputs, row-major from the top-left pixel (x right, y down).
 struct PixelInputs {
   int width = 0, height = 0;
-  std::array<std::vector<glm::vec4>, kMaxColors> color;           // v0, v1 before saturation
+  std::array<std::vector<glm::vec4>, kMaxColors> color;            // v0, v1 before saturation
   std::array<std::vector<glm::vec4>, kMaxTextureStages> texcoord;  // TC(0..5), float
-  std::vector<uint8_t> coverage;  // 1 = run the shader here; empty = every pixel covered
+  std::vector<uint8_t> coverage;     // 1 = run the shader here; empty = every pixel covered
   glm::vec4 background{0, 0, 0, 0};  // r0 value of uncovered pixels
 };
 
 struct ShaderInputs {
   PixelInputs pixels;
   std::array<glm::vec4, kMaxConstants> constants{};  // API-set values (before any clamp)
-  std::array<bool, kMaxConstants> constant_set{};     // true: overrides the shader's def
+  std::array<bool, kMaxConstants> constant_set{};    // true: overrides the shader's def
   std::array<StageBinding, kMaxTextureStages> stages;
 };
 

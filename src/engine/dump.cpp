@@ -1,8 +1,8 @@
 #include "engine/dump.h"
 
-#include <filesystem>
-
 #include <fmt/format.h>
+
+#include <filesystem>
 
 #include "asm/printer.h"
 #include "common/atomic_file.h"
@@ -35,8 +35,8 @@ struct Written {
 
 std::string DumpRegister(const std::string& dir, const RegisterImage& ri, int denominator,
                          const std::string& stem, const std::string& label, Written* out) {
-  RegisterPlane plane = MakeRegisterPlane(RegisterName(ri.reg), ri.width, ri.height, ri.mask,
-                                          denominator, ri.values);
+  RegisterPlane plane =
+      MakeRegisterPlane(RegisterName(ri.reg), ri.width, ri.height, ri.mask, denominator, ri.values);
   PreviewMapping mapping = ChoosePreviewMapping(plane);
   const std::string exr = stem + ".exr", png = stem + ".png";
   std::string why = WriteRegisterExr((fs::path(dir) / exr).string(), plane, denominator > 0);
@@ -58,9 +58,13 @@ std::string DumpRegister(const std::string& dir, const RegisterImage& ri, int de
     lo.push_back(mn);
     hi.push_back(mx);
   }
-  out->entry = json{{"register", RegisterName(ri.reg)}, {"mask", MaskLetters(ri.mask)},
-                    {"exr", exr}, {"png", png}, {"preview", PreviewMappingJson(mapping)},
-                    {"min", lo}, {"max", hi}};
+  out->entry = json{{"register", RegisterName(ri.reg)},
+                    {"mask", MaskLetters(ri.mask)},
+                    {"exr", exr},
+                    {"png", png},
+                    {"preview", PreviewMappingJson(mapping)},
+                    {"min", lo},
+                    {"max", hi}};
   out->tile = SheetTile{label, PreviewImage(plane, mapping)};
   return {};
 }
@@ -84,35 +88,42 @@ std::string WriteDump(const std::string& dir, const DumpRequest& r, json* manife
     }
     for (const RegisterImage& ri : s.written) {
       Written w;
-      std::string why = DumpRegister(dir, ri, run.grid_denominator,
-                                     fmt::format("stage{:02d}_{}", s.stage, RegisterName(ri.reg)),
-                                     fmt::format("{}: {} ({})", s.stage, asm_text, RegisterName(ri.reg)), &w);
+      std::string why =
+          DumpRegister(dir, ri, run.grid_denominator,
+                       fmt::format("stage{:02d}_{}", s.stage, RegisterName(ri.reg)),
+                       fmt::format("{}: {} ({})", s.stage, asm_text, RegisterName(ri.reg)), &w);
       if (!why.empty()) return why;
       files.push_back(w.entry);
       tiles.push_back(std::move(w.tile));
     }
-    json row{{"stage", s.stage}, {"instructions", s.instructions}, {"text", text},
-             {"registers", files}, {"milliseconds", s.milliseconds}};
+    json row{{"stage", s.stage},
+             {"instructions", s.instructions},
+             {"text", text},
+             {"registers", files},
+             {"milliseconds", s.milliseconds}};
     row.update(CountsJson(s.counts));
     stages.push_back(row);
   }
   Written final_r0;
-  std::string why = DumpRegister(dir, run.r0, run.grid_denominator, "final_r0", "final r0", &final_r0);
+  std::string why =
+      DumpRegister(dir, run.r0, run.grid_denominator, "final_r0", "final r0", &final_r0);
   if (!why.empty()) return why;
   tiles.push_back(std::move(final_r0.tile));
   why = WriteContactSheet((fs::path(dir) / "contact_sheet.png").string(), tiles, SheetOptions{});
   if (!why.empty()) return why;
-  json manifest{{"version", fmt::format("ps.{}.{}", r.program->version.major, r.program->version.minor)},
-                {"profile", r.profile->name},
-                {"grid_denominator", run.grid_denominator},
-                {"width", run.width},
-                {"height", run.height},
-                {"preview_note", "PNG previews map [lo, hi] of each register's real values to "
-                                 "0..255; see each register's \"preview\""},
-                {"stages", stages},
-                {"final", final_r0.entry},
-                {"contact_sheet", "contact_sheet.png"},
-                {"totals", CountsJson(run.totals)}};
+  json manifest{
+      {"version", fmt::format("ps.{}.{}", r.program->version.major, r.program->version.minor)},
+      {"profile", r.profile->name},
+      {"grid_denominator", run.grid_denominator},
+      {"width", run.width},
+      {"height", run.height},
+      {"preview_note",
+       "PNG previews map [lo, hi] of each register's real values to "
+       "0..255; see each register's \"preview\""},
+      {"stages", stages},
+      {"final", final_r0.entry},
+      {"contact_sheet", "contact_sheet.png"},
+      {"totals", CountsJson(run.totals)}};
   manifest.update(r.extra);
   why = WriteFileAtomic((fs::path(dir) / "manifest.json").string(), manifest.dump(2) + "\n");
   if (!why.empty()) return why;

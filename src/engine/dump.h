@@ -4,9 +4,8 @@
 // sheet of every stage. Shared by `ps1x run`, `ps1x render` (one folder per object) and golden.
 #pragma once
 
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "asm/program.h"
 #include "profile/profile.h"

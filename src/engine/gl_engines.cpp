@@ -26,7 +26,6 @@ namespace {
 
 using codegen::StageInterface;
 
-
 int Key(const Register& r) {
   return static_cast<int>(r.file) * 16 + r.index;
 }
@@ -70,17 +69,17 @@ CpuInputs ConvertInputs(const RunRequest& r) {
     const BumpEnv& b = in.stages[s].bumpenv;
     const std::array<float, 4> m{b.m00, b.m01, b.m10, b.m11};
     for (int k = 0; k < 4; ++k)
-      out.bem[s][k] =
-          p.IsFloat() ? m[static_cast<size_t>(k)]
-                      : static_cast<float>(ref::RealToCount(m[static_cast<size_t>(k)], p));
+      out.bem[s][k] = p.IsFloat()
+                          ? m[static_cast<size_t>(k)]
+                          : static_cast<float>(ref::RealToCount(m[static_cast<size_t>(k)], p));
   }
   for (int c = 0; c < 4; ++c) {
     const double b = in.pixels.background[c];
-    out.background[c] = p.IsFloat() ? static_cast<float>(b)
-                                    : static_cast<float>(ref::RealToCount(b, p));
+    out.background[c] =
+        p.IsFloat() ? static_cast<float>(b) : static_cast<float>(ref::RealToCount(b, p));
   }
-  const size_t n = static_cast<size_t>(std::max(out.width, 0)) *
-                   static_cast<size_t>(std::max(out.height, 0));
+  const size_t n =
+      static_cast<size_t>(std::max(out.width, 0)) * static_cast<size_t>(std::max(out.height, 0));
   out.covered.assign(n, 1);
   if (!in.pixels.coverage.empty())
     for (size_t i = 0; i < n; ++i)
@@ -108,8 +107,8 @@ std::vector<glm::vec4> TexcoordPlane(const RunRequest& r, int index) {
   std::vector<glm::vec4> out(static_cast<size_t>(px.width) * static_cast<size_t>(px.height));
   for (int y = 0; y < px.height; ++y)
     for (int x = 0; x < px.width; ++x) {
-      const size_t i = static_cast<size_t>(y) * static_cast<size_t>(px.width) +
-                       static_cast<size_t>(x);
+      const size_t i =
+          static_cast<size_t>(y) * static_cast<size_t>(px.width) + static_cast<size_t>(x);
       const float u = (static_cast<float>(x) + 0.5f) / static_cast<float>(px.width);
       const float v = (static_cast<float>(y) + 0.5f) / static_cast<float>(px.height);
       out[i] = plane.size() > i ? plane[i] : glm::vec4(u, v, 0, 1);
@@ -121,10 +120,11 @@ std::vector<glm::vec4> TexcoordPlane(const RunRequest& r, int index) {
 bool HasTexels(const StageBinding& b) {
   const Texture& t = b.texture;
   const size_t faces = t.type == TextureType::kCube ? 6 : 1;
-  const size_t depth = t.type == TextureType::kVolume ? static_cast<size_t>(std::max(t.depth, 0)) : 1;
+  const size_t depth =
+      t.type == TextureType::kVolume ? static_cast<size_t>(std::max(t.depth, 0)) : 1;
   return b.bound && t.width > 0 && t.height > 0 && depth > 0 &&
-         t.texels.size() >= 4 * faces * depth * static_cast<size_t>(t.width) *
-                                static_cast<size_t>(t.height);
+         t.texels.size() >=
+             4 * faces * depth * static_cast<size_t>(t.width) * static_cast<size_t>(t.height);
 }
 
 struct Image {
@@ -272,7 +272,8 @@ class RunTextures {
     }
     for (int m : io.luminance) {
       const BumpEnv& b = m_r.inputs->stages[static_cast<size_t>(m)].bumpenv;
-      pass->uniforms.push_back({codegen::LuminanceUniform(m), glm::vec4(b.lscale, b.loffset, 0, 0)});
+      pass->uniforms.push_back(
+          {codegen::LuminanceUniform(m), glm::vec4(b.lscale, b.loffset, 0, 0)});
     }
     if (io.state_output >= 0) {
       gl::FloatTexture* t = State(reason);
@@ -390,8 +391,9 @@ std::optional<RunOutput> GlEngines::Run(EngineKind engine, const RunRequest& r,
   if (!gl::GlArithmeticExact(profile, reason)) return std::nullopt;
   if (!profile.IsFloat() && (profile.range_max > 64 * profile.grid_denominator ||
                              profile.range_min < -64 * profile.grid_denominator)) {
-    *reason = fmt::format(
-        "profile {}: the GL texture stages store reals exactly only inside [-64, 64]", profile.name);
+    *reason =
+        fmt::format("profile {}: the GL texture stages store reals exactly only inside [-64, 64]",
+                    profile.name);
     return std::nullopt;
   }
   if (r.inputs->pixels.width <= 0 || r.inputs->pixels.height <= 0) {
@@ -424,8 +426,8 @@ std::optional<RunOutput> GlEngines::Run(EngineKind engine, const RunRequest& r,
                                                             : 0;
   }
 
-  auto program_for = [&](const std::string& fragment, const std::string& what)
-      -> const gl::GlProgram* {
+  auto program_for = [&](const std::string& fragment,
+                         const std::string& what) -> const gl::GlProgram* {
     std::string log;
     const gl::GlProgram* p = s.cache->Get(vertex, fragment, &log);
     if (!p) *reason = fmt::format("{}: {}", what, log);
@@ -485,8 +487,7 @@ std::optional<RunOutput> GlEngines::Run(EngineKind engine, const RunRequest& r,
         }
       }
       codegen::StageShader shader;
-      if (!codegen::EmitStage(program, stage, profile, &shader, reason, &keys))
-        return std::nullopt;
+      if (!codegen::EmitStage(program, stage, profile, &shader, reason, &keys)) return std::nullopt;
       const gl::GlProgram* p = program_for(shader.fragment, fmt::format("stage {}", stage.index));
       if (!p) return std::nullopt;
       gl::Pass pass;
@@ -539,7 +540,8 @@ std::optional<RunOutput> GlEngines::Run(EngineKind engine, const RunRequest& r,
       res.stages.push_back(std::move(sr));
     }
     std::vector<glm::vec4> r0(in.covered.size(), glm::vec4(0));
-    if (run.HasRegister({RegFile::kTemp, 0})) r0 = run.Register({RegFile::kTemp, 0}, reason)->Read();
+    if (run.HasRegister({RegFile::kTemp, 0}))
+      r0 = run.Register({RegFile::kTemp, 0}, reason)->Read();
     if (!alpha_lost && boundary < program.instructions.size())
       for (glm::vec4& v : r0) v.w = 0;
     std::vector<glm::vec4> state;

@@ -5,9 +5,8 @@
 // (2D ramps and checkers, cube maps, volumes, signed bump maps) so that every texture op runs,
 // and for randomly generated valid programs (fixed seed; the failing program is printed).
 // Sizes are not powers of two.
-#include <gtest/gtest.h>
-
 #include <fmt/format.h>
+#include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cstdlib>
@@ -165,8 +164,8 @@ int CompareImages(const std::string& what, const std::vector<glm::vec4>& expect,
     for (int c = 0; c < 4; ++c)
       if ((mask >> c & 1) && std::memcmp(&expect[i][c], &got[i][c], sizeof(float)) != 0 &&
           ++bad <= 4)
-        ADD_FAILURE() << what << " pixel (" << i % kWidth << ", " << i / kWidth << ") channel "
-                      << c << ": reference " << expect[i][c] << ", GL " << got[i][c];
+        ADD_FAILURE() << what << " pixel (" << i % kWidth << ", " << i / kWidth << ") channel " << c
+                      << ": reference " << expect[i][c] << ", GL " << got[i][c];
   return bad;
 }
 
@@ -236,7 +235,8 @@ bool Differential(Session* session, const Checked& c, const Profile& profile, un
 
 std::vector<std::filesystem::path> FixtureShaders() {
   std::vector<std::filesystem::path> out;
-  const std::filesystem::path root = std::filesystem::path(PS1X_SOURCE_DIR) / "fixtures" / "shaders";
+  const std::filesystem::path root =
+      std::filesystem::path(PS1X_SOURCE_DIR) / "fixtures" / "shaders";
   for (const auto& dir : {root, root / "generated"}) {
     if (!std::filesystem::exists(dir)) continue;
     for (const auto& entry : std::filesystem::directory_iterator(dir))
@@ -324,9 +324,7 @@ class Generator {
 
   bool Valid(const std::string& text) { return Check(text, nullptr).has_value(); }
   // Valid once r0 is written (V022 asks for a write to r0): a proposal may come before it.
-  bool ValidPrefix(const std::string& text) {
-    return Valid(text) || Valid(text + "mov r0, v0\n");
-  }
+  bool ValidPrefix(const std::string& text) { return Valid(text) || Valid(text + "mov r0, v0\n"); }
 
   std::string TextureBlock(int* next) {
     const int m = *next;
@@ -338,9 +336,9 @@ class Generator {
     };
     const std::string src = fmt::format("t{}{}", n, bx2);
     std::string out;
-    static constexpr std::array<const char*, 9> kSingle = {
-        "tex", "texcoord", "texbem", "texbeml", "texreg2ar", "texreg2gb", "texreg2rgb",
-        "texdp3", "texdp3tex"};
+    static constexpr std::array<const char*, 9> kSingle = {"tex",        "texcoord",  "texbem",
+                                                           "texbeml",    "texreg2ar", "texreg2gb",
+                                                           "texreg2rgb", "texdp3",    "texdp3tex"};
     if (kind < 7 || m == 0) {
       const char* op = m == 0 ? (Pick(2) ? "tex" : "texcoord") : Pick(kSingle);
       const bool sourced = std::string(op) != "tex" && std::string(op) != "texcoord";
@@ -355,11 +353,11 @@ class Generator {
       *next = m + 1;
     } else {
       static constexpr std::array<const char*, 4> kFinal = {"texm3x3tex", "texm3x3", "texm3x3spec",
-                                                             "texm3x3vspec"};
+                                                            "texm3x3vspec"};
       const char* op = Pick(kFinal);
       out = line("texm3x3pad", m, src) + line("texm3x3pad", m + 1, src) +
-            line(op, m + 2, std::string(op) == "texm3x3spec" ? src + ", c" + std::to_string(Pick(4))
-                                                             : src);
+            line(op, m + 2,
+                 std::string(op) == "texm3x3spec" ? src + ", c" + std::to_string(Pick(4)) : src);
       *next = m + 3;
     }
     return out;
@@ -377,7 +375,8 @@ class Generator {
       src += suffix;
     switch (Pick(8)) {
       case 0: return fmt::format("texcrd r{}.rgb, {}\n", m, src);
-      case 1: return fmt::format("texkill {}\n", Pick(2) ? fmt::format("t{}", k) : fmt::format("r{}", m));
+      case 1:
+        return fmt::format("texkill {}\n", Pick(2) ? fmt::format("t{}", k) : fmt::format("r{}", m));
       case 2: return phase2 ? "texdepth r5\n" : fmt::format("texcrd r{}, {}\n", m, src);
       default: return fmt::format("texld r{}, {}\n", m, src);
     }
@@ -392,8 +391,8 @@ class Generator {
           table[i].max_version >= m_version)
         ops.push_back(&table[i]);
     const int temps = m_version < 14 ? 2 : 6;
-    static constexpr std::array<const char*, 8> kResult = {"", "", "_sat", "_x2", "_x4", "_d2",
-                                                           "_x2_sat", "_x8"};
+    static constexpr std::array<const char*, 8> kResult = {"",    "",    "_sat",    "_x2",
+                                                           "_x4", "_d2", "_x2_sat", "_x8"};
     static constexpr std::array<const char*, 7> kMasks = {"", "", ".rgb", ".a", ".rg", ".b", ".r"};
     static constexpr std::array<const char*, 7> kPre = {"", "", "", "-", "1-", "", ""};
     static constexpr std::array<const char*, 6> kPost = {"", "", "_bias", "_bx2", "_x2", ""};
@@ -445,12 +444,13 @@ TEST(GlEngines, RandomValidPrograms_MultipassFusedReferenceIdentical) {
     Generator gen(version, 1234u + static_cast<unsigned>(version));
     for (int i = 0; i < 16; ++i) {
       const std::string text = gen.Program(version < 14 ? 4 : 6, 3);
-      const Profile& profile = *FindBuiltinProfile(profiles[static_cast<size_t>(i) % profiles.size()]);
+      const Profile& profile =
+          *FindBuiltinProfile(profiles[static_cast<size_t>(i) % profiles.size()]);
       if (!profile.Runs(version)) continue;
       auto checked = Check(text, &profile);
       if (!checked) continue;
-      SCOPED_TRACE(fmt::format("random program {} of ps.1.{} under {}", i, version % 10,
-                               profile.name));
+      SCOPED_TRACE(
+          fmt::format("random program {} of ps.1.{} under {}", i, version % 10, profile.name));
       if (std::getenv("PS1X_TEST_VERBOSE")) std::printf("%s\n", text.c_str());
       if (!Differential(&session, *checked, profile, 100u + static_cast<unsigned>(i), &totals))
         ADD_FAILURE() << "failing program:\n" << text;
@@ -461,7 +461,6 @@ TEST(GlEngines, RandomValidPrograms_MultipassFusedReferenceIdentical) {
               totals.stages, totals.texture_stages);
   EXPECT_GT(generated, 40);
 }
-
 
 // ---- Determinism across backends: the same run on OSMesa and on EGL (surfaceless Mesa here)
 // gives identical bytes (integer-count arithmetic, design.md pitfall 3).
@@ -514,8 +513,9 @@ TEST(GlEngines, OsMesaAndEgl_IdenticalBytes) {
 TEST(GlEngines, ProgramCache_IdenticalStagesCompileOnce_SecondRunCompilesNothing) {
   Session session(TestBackend());
   // Three identical mul_x4 stages (pow_m8.psh's squarings): one program for the three.
-  const std::string text = "ps.1.1\ndef c0, 0.5, 0.5, 0.5, 0.5\ntex t0\nmad_x4_sat r0, t0, c0, c0\n"
-                           "mul_x4 r0, r0, r0\nmul_x4 r0, r0, r0\nmul_x4 r0, r0, r0\n";
+  const std::string text =
+      "ps.1.1\ndef c0, 0.5, 0.5, 0.5, 0.5\ntex t0\nmad_x4_sat r0, t0, c0, c0\n"
+      "mul_x4 r0, r0, r0\nmul_x4 r0, r0, r0\nmul_x4 r0, r0, r0\n";
   const Profile& profile = *FindBuiltinProfile("nv2x");
   auto checked = Check(text, &profile);
   ASSERT_TRUE(checked);

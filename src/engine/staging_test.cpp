@@ -1,7 +1,7 @@
 // Staging constraints on the GL stack (issue 4, docs/technique.md section 3): the seed's m = 8
 // chain with all _x4 (fixtures/shaders/pow_m8.psh) run by the multipass engine shows no clipping
-// at any intermediate stage for every n up to MaxN = 116.34 when its constants are A' = A K^(-1/m) and
-// B' = B K^(-1/m) (src/power Fit and MaxN, an independent statement of the bound), and it clips
+// at any intermediate stage for every n up to MaxN = 116.34 when its constants are A' = A K^(-1/m)
+// and B' = B K^(-1/m) (src/power Fit and MaxN, an independent statement of the bound), and it clips
 // at the intermediate squarings when the constants are forced past the bound (scaled beyond
 // K^(-1/m), so that the chain's y_i = 4 y_(i-1)^2 exceeds the range).
 #include <gtest/gtest.h>
@@ -28,8 +28,7 @@ struct ChainRun {
 class Staging : public ::testing::Test {
  protected:
   void SetUp() override {
-    std::ifstream f(std::filesystem::path(PS1X_SOURCE_DIR) / "fixtures" / "shaders" /
-                    "pow_m8.psh");
+    std::ifstream f(std::filesystem::path(PS1X_SOURCE_DIR) / "fixtures" / "shaders" / "pow_m8.psh");
     std::stringstream text;
     text << f.rdbuf();
     ParseResult parsed = Parse(text.str(), "pow_m8.psh");
@@ -84,9 +83,10 @@ class Staging : public ::testing::Test {
   Plan m_plan;
   ShaderInputs m_in;
   // PS1X_TEST_BACKEND=egl runs it on EGL (tests/gl/CMakeLists.txt variants).
-  Session m_session{std::getenv("PS1X_TEST_BACKEND")
-                        ? ParseBackend(std::getenv("PS1X_TEST_BACKEND")).value_or(BackendKind::kOsMesa)
-                        : BackendKind::kOsMesa};
+  Session m_session{
+      std::getenv("PS1X_TEST_BACKEND")
+          ? ParseBackend(std::getenv("PS1X_TEST_BACKEND")).value_or(BackendKind::kOsMesa)
+          : BackendKind::kOsMesa};
 };
 
 TEST_F(Staging, PowM8AllX4_NoClippingAtAnyStage_ForNUpToMaxN) {

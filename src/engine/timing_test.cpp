@@ -35,11 +35,14 @@ TEST(Timing, DISABLED_Phong512_ColdAndWarm) {
     b.bound = true;
     b.texture.width = b.texture.height = 64;
     for (int i = 0; i < 64 * 64; ++i)
-      for (int c = 0; c < 4; ++c) b.texture.texels.push_back(static_cast<uint8_t>((i * (c + 3) + s) & 255));
+      for (int c = 0; c < 4; ++c)
+        b.texture.texels.push_back(static_cast<uint8_t>((i * (c + 3) + s) & 255));
     b.sampler.filter = Filter::kLinear;
   }
-  in.pixels.color[0] = EvaluateAffine({{0.5f, 0.5f, 0.9f, 1}, {0.3f, 0, 0, 0}, {0, 0.3f, 0, 0}}, n, n);
-  in.pixels.color[1] = EvaluateAffine({{0.6f, 0.4f, 0.8f, 1}, {0, 0.3f, 0, 0}, {0.3f, 0, 0, 0}}, n, n);
+  in.pixels.color[0] =
+      EvaluateAffine({{0.5f, 0.5f, 0.9f, 1}, {0.3f, 0, 0, 0}, {0, 0.3f, 0, 0}}, n, n);
+  in.pixels.color[1] =
+      EvaluateAffine({{0.6f, 0.4f, 0.8f, 1}, {0, 0.3f, 0, 0}, {0.3f, 0, 0, 0}}, n, n);
   ReferenceOptions options;
   options.keep_stage_images = false;
   RunRequest request{&*parsed.program, &*v.report.plan, &profile, &in, options};
@@ -55,15 +58,18 @@ TEST(Timing, DISABLED_Phong512_ColdAndWarm) {
       ASSERT_TRUE(warm) << why;
       warm_total += warm->milliseconds;
     }
-    std::printf("%s 512x512 %zu stages: cold %.1f ms (%d programs, %.1f ms compiling), warm %.1f ms/frame\n",
-                std::string(EngineName(kind)).c_str(), v.report.plan->stages.size(), cold->milliseconds,
-                cold->programs_compiled, cold->compile_milliseconds, warm_total / frames);
+    std::printf(
+        "%s 512x512 %zu stages: cold %.1f ms (%d programs, %.1f ms compiling), warm %.1f "
+        "ms/frame\n",
+        std::string(EngineName(kind)).c_str(), v.report.plan->stages.size(), cold->milliseconds,
+        cold->programs_compiled, cold->compile_milliseconds, warm_total / frames);
   }
   Session session(BackendKind::kOsMesa);
   std::string why;
   auto t0 = session.Run(EngineKind::kReference, request, &why);
   ASSERT_TRUE(t0);
-  std::printf("reference 512x512: %.1f ms; %s\n", t0->milliseconds, session.RendererDescription().c_str());
+  std::printf("reference 512x512: %.1f ms; %s\n", t0->milliseconds,
+              session.RendererDescription().c_str());
 }
 
 }  // namespace

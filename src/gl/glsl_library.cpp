@@ -14,24 +14,24 @@ namespace {
 
 // Helper files in docs/arithmetic.md order (style.md rule 4: same order as the C++).
 constexpr std::string_view kQuantizedHelpers[] = {
-    "fetch.glsl",       // register fetch at texel centres
-    "int.glsl",         // exact integer tools
-    "wide.glsl",        // wide numerators (step 4's exact products)
-    "modifiers.glsl",   // steps 2-3
-    "ops.glsl",         // step 4
-    "round.glsl",       // steps 5-6
-    "result.glsl",      // steps 7-8
-    "write_mask.glsl",  // step 9
-    "sampling.glsl",    // texture inputs (docs/arithmetic.md "Inputs")
-    "texture_ops.glsl", // texture-addressing values: reals, stores (ps1x-reference.md 7.1)
+    "fetch.glsl",        // register fetch at texel centres
+    "int.glsl",          // exact integer tools
+    "wide.glsl",         // wide numerators (step 4's exact products)
+    "modifiers.glsl",    // steps 2-3
+    "ops.glsl",          // step 4
+    "round.glsl",        // steps 5-6
+    "result.glsl",       // steps 7-8
+    "write_mask.glsl",   // step 9
+    "sampling.glsl",     // texture inputs (docs/arithmetic.md "Inputs")
+    "texture_ops.glsl",  // texture-addressing values: reals, stores (ps1x-reference.md 7.1)
 };
 constexpr std::string_view kFloatHelpers[] = {
-    "fetch.glsl",       // register fetch at texel centres
-    "int.glsl",         // exact integer tools (sampling)
-    "float.glsl",       // steps 3-7 on reals
-    "write_mask.glsl",  // step 9
-    "sampling.glsl",    // texture inputs (docs/arithmetic.md "Inputs")
-    "texture_ops.glsl", // texture-addressing values: reals, stores (ps1x-reference.md 7.1)
+    "fetch.glsl",        // register fetch at texel centres
+    "int.glsl",          // exact integer tools (sampling)
+    "float.glsl",        // steps 3-7 on reals
+    "write_mask.glsl",   // step 9
+    "sampling.glsl",     // texture inputs (docs/arithmetic.md "Inputs")
+    "texture_ops.glsl",  // texture-addressing values: reals, stores (ps1x-reference.md 7.1)
 };
 
 void Append(std::string* out, std::string_view file) {
@@ -63,8 +63,9 @@ std::string FragmentPrelude(const Profile& profile) {
   // compiler from contracting a * b + c into a fused multiply-add or rewriting a lerp, so that
   // the float steps (the `float` profile, texture addressing) are the reference's
   // (design.md pitfall 3). Without the extension PS_PRECISE is empty.
-  out += "#extension GL_ARB_gpu_shader5 : enable\n#ifdef GL_ARB_gpu_shader5\n"
-         "#define PS_PRECISE precise\n#else\n#define PS_PRECISE\n#endif\n";
+  out +=
+      "#extension GL_ARB_gpu_shader5 : enable\n#ifdef GL_ARB_gpu_shader5\n"
+      "#define PS_PRECISE precise\n#else\n#define PS_PRECISE\n#endif\n";
   out += ProfileDefines(profile);
   if (profile.IsFloat()) {
     for (std::string_view f : kFloatHelpers) Append(&out, f);

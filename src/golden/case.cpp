@@ -1,11 +1,11 @@
 #include "golden/case.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <filesystem>
-#include <system_error>
-
-#include <fmt/format.h>
 #include <nlohmann/json.hpp>
+#include <system_error>
 
 #include "common/atomic_file.h"
 
@@ -76,9 +76,9 @@ std::string ParseCaseJson(const json& j, GoldenCase* c) {
     c->scene = Resolve(c->dir, j["scene"].get<std::string>());
     if (j.contains("size")) {
       const json& s = j["size"];
-      if (!s.is_array() || s.size() != 2 || !s[0].is_number_integer() || !s[1].is_number_integer() ||
-          s[0].get<int>() < 1 || s[1].get<int>() < 1 || s[0].get<int>() > 8192 ||
-          s[1].get<int>() > 8192)
+      if (!s.is_array() || s.size() != 2 || !s[0].is_number_integer() ||
+          !s[1].is_number_integer() || s[0].get<int>() < 1 || s[1].get<int>() < 1 ||
+          s[0].get<int>() > 8192 || s[1].get<int>() > 8192)
         return fmt::format("size: expected [W, H] with W and H in 1..8192, found {}", s.dump());
       c->size = std::array<int, 2>{s[0].get<int>(), s[1].get<int>()};
     }
@@ -87,7 +87,8 @@ std::string ParseCaseJson(const json& j, GoldenCase* c) {
     const json& e = j["engine"];
     std::optional<engine::EngineKind> kind =
         e.is_string() ? engine::ParseEngine(e.get<std::string>()) : std::nullopt;
-    if (!kind) return fmt::format("engine: expected reference, multipass or fused, found {}", e.dump());
+    if (!kind)
+      return fmt::format("engine: expected reference, multipass or fused, found {}", e.dump());
     c->engine = *kind;
   }
   if (j.contains("stages")) {

@@ -4,9 +4,9 @@
 // case.json, every key checked (a typo must not loosen or silently skip a test):
 //   {"run": {"shader": "../../shaders/pow_m8.psh",       // relative to the case folder
 //            "args": ["--size", "256x1", "--texture", "0=ramp"]},   // `ps1x run` flags
-//    "engine": "multipass",        // default multipass; unavailable -> the case FAILS (no fallback)
-//    "stages": true,               // store and compare per-stage register dumps (default true)
-//    "thresholds": {"fail": 0.004, "reason": "..."},   // default exact; a reason is required
+//    "engine": "multipass",        // default multipass; unavailable -> the case FAILS (no
+//    fallback) "stages": true,               // store and compare per-stage register dumps (default
+//    true) "thresholds": {"fail": 0.004, "reason": "..."},   // default exact; a reason is required
 //    "description": "..."}
 // or {"scene": "../../scenes/spotlight.json", "size": [128, 128], ...} for a scene render.
 //
@@ -68,9 +68,9 @@ struct RunSetup {
 };
 
 // (shader path, args, case folder for relative paths, out) -> "" or a one-line reason.
-using RunArgsParser = std::function<std::string(const std::string& shader,
-                                                const std::vector<std::string>& args,
-                                                const std::string& base_dir, RunSetup* out)>;
+using RunArgsParser =
+    std::function<std::string(const std::string& shader, const std::vector<std::string>& args,
+                              const std::string& base_dir, RunSetup* out)>;
 
 // Reads <root>/<name>/case.json. nullopt and a reason naming the file and key on any problem:
 // missing folder, missing or corrupt case.json, unknown key, bad value, a tolerance without a

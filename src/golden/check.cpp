@@ -1,14 +1,13 @@
 #include "golden/check.h"
 
 #include <OpenImageIO/imageio.h>
+#include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <map>
 #include <system_error>
-
-#include <fmt/format.h>
 
 #include "golden/references.h"
 
@@ -30,7 +29,9 @@ int Rank(Verdict v) {
   return 2;
 }
 
-Verdict Worst(Verdict a, Verdict b) { return Rank(a) >= Rank(b) ? a : b; }
+Verdict Worst(Verdict a, Verdict b) {
+  return Rank(a) >= Rank(b) ? a : b;
+}
 
 // The stored pixel type must be what update writes (float EXR, 8-bit PNG): a half EXR or a 16-bit
 // PNG would compare values that were already rounded, so it is a failure, not a conversion.
@@ -47,7 +48,8 @@ std::string CheckPixelType(const std::string& path, OIIO::TypeDesc expected) {
 std::string Values(const std::array<float, 4>& v, uint8_t mask) {
   std::string s;
   for (int c = 0; c < 4; ++c)
-    if (mask & (1u << c)) s += (s.empty() ? "" : ", ") + fmt::format("{}", v[static_cast<size_t>(c)]);
+    if (mask & (1u << c))
+      s += (s.empty() ? "" : ", ") + fmt::format("{}", v[static_cast<size_t>(c)]);
   return "(" + s + ")";
 }
 
@@ -108,7 +110,8 @@ std::string Join(const std::vector<std::string>& v, const char* sep) {
 std::string DescribeDivergence(const StageDivergence& d) {
   std::string where = fmt::format("stage {}", d.stage);
   if (d.object >= 0) where = fmt::format("object {} ({}) {}", d.object, d.object_name, where);
-  std::string s = fmt::format("first divergent stage: {} [{}] {}", where, Join(d.text, " | "), d.reg);
+  std::string s =
+      fmt::format("first divergent stage: {} [{}] {}", where, Join(d.text, " | "), d.reg);
   if (!d.reference_text.empty())
     s = fmt::format("first divergent stage: {} [{}, stored as: {}] {}", where, Join(d.text, " | "),
                     Join(d.reference_text, " | "), d.reg);
@@ -152,8 +155,8 @@ ReferenceComparison CompareWithReference(const CaseRender& r, const std::string&
   out.exact = CompareImages(*expected, r.exact, thresholds);
   out.unorm8 = CompareImages(*expected8, r.unorm8, thresholds);
   // A stored format other than update's fails, like a channel mismatch (compare.h).
-  const std::pair<const std::string*, OIIO::TypeDesc> formats[] = {
-      {&exr, OIIO::TypeDesc::FLOAT}, {&png, OIIO::TypeDesc::UINT8}};
+  const std::pair<const std::string*, OIIO::TypeDesc> formats[] = {{&exr, OIIO::TypeDesc::FLOAT},
+                                                                   {&png, OIIO::TypeDesc::UINT8}};
   for (const auto& [path, type] : formats) {
     if (std::string bad = CheckPixelType(*path, type); !bad.empty()) {
       CompareResult& target = path == &exr ? out.exact : *out.unorm8;
@@ -180,8 +183,10 @@ std::optional<StageDivergence> FirstDivergentStage(const CaseRender& r, const st
     StageDivergence d = FromEntry(e);
     auto it = actual.find(e.file);
     if (it == actual.end()) {
-      d.note = fmt::format("the reference holds {}.{} here; this run wrote no such register (the "
-                           "stages differ)", e.reg, Letters(e.mask));
+      d.note = fmt::format(
+          "the reference holds {}.{} here; this run wrote no such register (the "
+          "stages differ)",
+          e.reg, Letters(e.mask));
       return d;
     }
     const StageImage& s = *it->second;
@@ -196,8 +201,8 @@ std::optional<StageDivergence> FirstDivergentStage(const CaseRender& r, const st
     if (expected->width != s.plane.width || expected->height != s.plane.height ||
         expected->mask != s.plane.mask) {
       d.note = fmt::format("the reference is {}x{} .{}, this run {}x{} .{}", expected->width,
-                           expected->height, Letters(expected->mask), s.plane.width,
-                           s.plane.height, Letters(s.plane.mask));
+                           expected->height, Letters(expected->mask), s.plane.width, s.plane.height,
+                           Letters(s.plane.mask));
       return d;
     }
     if (FirstDifference(*expected, s.plane, &d)) return d;
@@ -232,7 +237,8 @@ CaseOutcome CheckCase(const GoldenCase& c, engine::EngineKind engine_kind, engin
 
   bool input_error = false;
   std::string why;
-  std::optional<CaseRender> render = RenderCase(c, engine_kind, session, parse_args, &why, &input_error);
+  std::optional<CaseRender> render =
+      RenderCase(c, engine_kind, session, parse_args, &why, &input_error);
   if (!render) {
     o.verdict = Verdict::kFail;
     o.input_error = input_error;
@@ -263,9 +269,11 @@ CaseOutcome CheckCase(const GoldenCase& c, engine::EngineKind engine_kind, engin
   o.verdict = best.verdict;
   o.exact = best.exact;
   o.unorm8 = best.unorm8;
-  for (const std::string& r : o.exact.reasons) o.reasons.push_back(std::string(kFinalExr) + ": " + r);
+  for (const std::string& r : o.exact.reasons)
+    o.reasons.push_back(std::string(kFinalExr) + ": " + r);
   if (o.unorm8)
-    for (const std::string& r : o.unorm8->reasons) o.reasons.push_back(std::string(kFinalPng) + ": " + r);
+    for (const std::string& r : o.unorm8->reasons)
+      o.reasons.push_back(std::string(kFinalPng) + ": " + r);
 
   // Stage dumps are compared on every run: a failure names the first divergent stage, and a
   // final image that matches while a stored register differs (an engine disagreeing on a value
@@ -276,12 +284,14 @@ CaseOutcome CheckCase(const GoldenCase& c, engine::EngineKind engine_kind, engin
   if (!stage_error.empty()) o.reasons.push_back("stage dumps: " + stage_error);
   if (o.verdict == Verdict::kFail && render->stages.empty() && c.stages &&
       fs::exists(fs::path(ref_dir) / kStagesDir / kStageIndexFile))
-    o.reasons.push_back(fmt::format("engine {} keeps no per-stage registers: run `ps1x golden "
-                                    "check {} --engine multipass` for the first divergent stage",
-                                    o.engine, c.name));
+    o.reasons.push_back(
+        fmt::format("engine {} keeps no per-stage registers: run `ps1x golden "
+                    "check {} --engine multipass` for the first divergent stage",
+                    o.engine, c.name));
   if (o.verdict == Verdict::kPass && (o.divergence || !stage_error.empty())) {
     o.verdict = Verdict::kWarn;
-    if (o.divergence) o.reasons.push_back("the final images match, but a stored stage register differs");
+    if (o.divergence)
+      o.reasons.push_back("the final images match, but a stored stage register differs");
   }
 
   const bool write = !options.artifacts_dir.empty() &&
@@ -304,15 +314,16 @@ CaseOutcome CheckCase(const GoldenCase& c, engine::EngineKind engine_kind, engin
   if (!note(WriteImage(o.actual_exr, render->exact, PixelType::kFloat))) o.actual_exr.clear();
   if (!note(WriteImage(o.actual_png, render->unorm8, PixelType::kUint8))) o.actual_png.clear();
   o.expected_png = (dir / "expected.png").string();
-  fs::copy_file(fs::path(ref_dir) / kFinalPng, o.expected_png, fs::copy_options::overwrite_existing, ec);
+  fs::copy_file(fs::path(ref_dir) / kFinalPng, o.expected_png, fs::copy_options::overwrite_existing,
+                ec);
   if (ec) {
     note(fmt::format("cannot copy the expected image: {}", ec.message()));
     o.expected_png.clear();
   }
   std::string reason;
   std::optional<FloatImage> expected = ReadImage((fs::path(ref_dir) / kFinalExr).string(), &reason);
-  std::optional<DiffImages> diff = expected ? MakeDiffImages(*expected, render->exact, &reason)
-                                            : std::nullopt;
+  std::optional<DiffImages> diff =
+      expected ? MakeDiffImages(*expected, render->exact, &reason) : std::nullopt;
   if (diff) {
     o.diff_png = (dir / "diff.png").string();
     o.heatmap_png = (dir / "heatmap.png").string();
@@ -370,8 +381,8 @@ json OutcomeJson(const CaseOutcome& o) {
   }
   json a = json::object();
   const std::pair<const char*, const std::string*> files[] = {
-      {"dir", &o.artifacts_dir}, {"expected", &o.expected_png}, {"actual_exr", &o.actual_exr},
-      {"actual_png", &o.actual_png}, {"diff", &o.diff_png}, {"heatmap", &o.heatmap_png}};
+      {"dir", &o.artifacts_dir},     {"expected", &o.expected_png}, {"actual_exr", &o.actual_exr},
+      {"actual_png", &o.actual_png}, {"diff", &o.diff_png},         {"heatmap", &o.heatmap_png}};
   for (const auto& [key, path] : files)
     if (!path->empty()) a[key] = *path;
   j["artifacts"] = a;

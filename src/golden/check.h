@@ -5,11 +5,10 @@
 #pragma once
 
 #include <array>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "golden/case.h"
 #include "golden/render.h"
@@ -23,8 +22,8 @@ struct StageDivergence {
   int stage = 0;
   int object = -1;  // scene object, -1 for a run case
   std::string object_name;
-  std::string file;  // ref/stages file name
-  std::string reg;   // "r0"
+  std::string file;                         // ref/stages file name
+  std::string reg;                          // "r0"
   std::vector<std::string> text;            // the stage's asm lines in this run
   std::vector<std::string> reference_text;  // as stored, when they differ (the shader changed)
   // Set when both hold the register: the first differing pixel (row-major) and its values
@@ -55,10 +54,10 @@ struct CaseOutcome {
   bool input_error = false;
   std::string error;  // the one-line reason for input_error or an engine refusal
   std::string engine;
-  std::string variant;                 // the reference that was compared ("" = ref/)
-  std::vector<std::string> variants;   // stored variants, tried when the default did not pass
-  CompareResult exact;                 // final.exr
-  std::optional<CompareResult> unorm8; // final.png
+  std::string variant;                  // the reference that was compared ("" = ref/)
+  std::vector<std::string> variants;    // stored variants, tried when the default did not pass
+  CompareResult exact;                  // final.exr
+  std::optional<CompareResult> unorm8;  // final.png
   CompareThresholds thresholds;
   std::string tolerance_reason;
   std::optional<StageDivergence> divergence;

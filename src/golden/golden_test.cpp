@@ -7,10 +7,9 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <random>
 #include <string>
-
-#include <nlohmann/json.hpp>
 
 #include "common/atomic_file.h"
 #include "golden/case.h"
@@ -23,8 +22,8 @@ namespace ps1x::golden {
 namespace {
 
 namespace fs = std::filesystem;
-using nlohmann::json;
 using engine::EngineKind;
+using nlohmann::json;
 
 std::string SourceDir() {
   const char* env = std::getenv("PS1X_SOURCE_DIR");
@@ -95,7 +94,8 @@ class GoldenTest : public ::testing::Test {
     p.command = "ps1x golden update " + c.name + " --engine reference";
     p.backend = "osmesa";
     std::string why;
-    std::optional<UpdateResult> u = UpdateReferences(c, variant, Render(c), EngineKind::kReference, p, &why);
+    std::optional<UpdateResult> u =
+        UpdateReferences(c, variant, Render(c), EngineKind::kReference, p, &why);
     EXPECT_TRUE(u) << why;
     return u ? *u : UpdateResult{};
   }
@@ -116,7 +116,8 @@ TEST_F(GoldenTest, Update_NewCase_WritesReferencesWithHandDerivedValuesAndProven
   UpdateResult u = Update(c);
   EXPECT_TRUE(u.changed);  // `golden update` exits 1: new references must be reviewed
   const fs::path ref = m_root / "pow" / kRefDir;
-  for (const char* f : {kFinalExr, kFinalPng, kProvenanceFile}) EXPECT_TRUE(fs::exists(ref / f)) << f;
+  for (const char* f : {kFinalExr, kFinalPng, kProvenanceFile})
+    EXPECT_TRUE(fs::exists(ref / f)) << f;
   EXPECT_TRUE(fs::exists(ref / kStagesDir / kStageIndexFile));
 
   // x = 240/255: c0 = round(0.552707*255) = 141, c1 = round(-0.478382*255) = -122 counts;
@@ -203,8 +204,8 @@ TEST_F(GoldenTest, Check_BrokenModifier_FailsNamingFirstDivergentStageThenUpdate
   // Per channel, from the stage's stored input k (stage 2's r0): expected = min(255,
   // round(4k^2/255)), actual = round(2k^2/255), nearest with ties up.
   std::string why;
-  std::optional<RegisterPlane> in =
-      ReadRegisterExr((m_root / "pow" / kRefDir / kStagesDir / "stage02_r0.exr").string(), "r0", 15, &why);
+  std::optional<RegisterPlane> in = ReadRegisterExr(
+      (m_root / "pow" / kRefDir / kStagesDir / "stage02_r0.exr").string(), "r0", 15, &why);
   ASSERT_TRUE(in) << why;
   for (size_t ch = 0; ch < 4; ++ch) {
     const double k = in->values[4 * static_cast<size_t>(d.x) + ch];
@@ -212,7 +213,8 @@ TEST_F(GoldenTest, Check_BrokenModifier_FailsNamingFirstDivergentStageThenUpdate
     EXPECT_EQ(d.actual[ch], std::floor(2 * k * k / 255 + 0.5)) << ch;
   }
   EXPECT_NE(DescribeDivergence(d).find("stage 3"), std::string::npos);
-  for (const std::string* f : {&o.actual_exr, &o.actual_png, &o.diff_png, &o.heatmap_png, &o.expected_png}) {
+  for (const std::string* f :
+       {&o.actual_exr, &o.actual_png, &o.diff_png, &o.heatmap_png, &o.expected_png}) {
     ASSERT_FALSE(f->empty());
     EXPECT_TRUE(fs::exists(*f)) << *f;
   }
@@ -220,7 +222,8 @@ TEST_F(GoldenTest, Check_BrokenModifier_FailsNamingFirstDivergentStageThenUpdate
   UpdateResult u = Update(c);  // the reviewed fix of the reference
   EXPECT_TRUE(u.changed);
   bool final_changed = false;
-  for (const std::string& line : u.changes) final_changed |= line.rfind("changed final.exr", 0) == 0;
+  for (const std::string& line : u.changes)
+    final_changed |= line.rfind("changed final.exr", 0) == 0;
   EXPECT_TRUE(final_changed);
   EXPECT_EQ(Check(c).verdict, Verdict::kPass);
 }
@@ -349,11 +352,13 @@ TEST_F(GoldenTest, LoadCase_Errors_AreClearOneLiners) {
   EXPECT_FALSE(LoadCase(m_root.string(), "typo", &why));
   EXPECT_NE(why.find("unknown key 'treshold'"), std::string::npos) << why;
 
-  WriteText(m_root / "noreason" / kCaseFile, "{\"scene\": \"s.json\", \"thresholds\": {\"fail\": 0.01}}");
+  WriteText(m_root / "noreason" / kCaseFile,
+            "{\"scene\": \"s.json\", \"thresholds\": {\"fail\": 0.01}}");
   EXPECT_FALSE(LoadCase(m_root.string(), "noreason", &why));
   EXPECT_NE(why.find("reason"), std::string::npos) << why;
 
-  WriteText(m_root / "both" / kCaseFile, "{\"scene\": \"s.json\", \"run\": {\"shader\": \"a.psh\"}}");
+  WriteText(m_root / "both" / kCaseFile,
+            "{\"scene\": \"s.json\", \"run\": {\"shader\": \"a.psh\"}}");
   EXPECT_FALSE(LoadCase(m_root.string(), "both", &why));
   EXPECT_NE(why.find("exactly one of"), std::string::npos) << why;
 

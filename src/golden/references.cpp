@@ -1,6 +1,7 @@
 #include "golden/references.h"
 
 #include <OpenImageIO/imageio.h>
+#include <fmt/format.h>
 
 #include <algorithm>
 #include <chrono>
@@ -9,8 +10,6 @@
 #include <filesystem>
 #include <set>
 #include <system_error>
-
-#include <fmt/format.h>
 
 #include "common/atomic_file.h"
 #include "image/compare.h"
@@ -63,7 +62,8 @@ bool SamePlane(const RegisterPlane& a, const RegisterPlane& b) {
 
 // "changed final.exr: max error 0.0039 at (5, 7)": what a reviewer reads first.
 std::string ImageChange(const std::string& file, const FloatImage& old_img, const FloatImage& now) {
-  if (old_img.width != now.width || old_img.height != now.height || old_img.channels != now.channels)
+  if (old_img.width != now.width || old_img.height != now.height ||
+      old_img.channels != now.channels)
     return fmt::format("changed {}: {}x{}x{} -> {}x{}x{}", file, old_img.width, old_img.height,
                        old_img.channels, now.width, now.height, now.channels);
   CompareResult r = CompareImages(old_img, now, CompareThresholds{});
@@ -112,7 +112,8 @@ std::optional<RegisterPlane> ReadRegisterExr(const std::string& path, const std:
     int ch = find(fmt::format("{}_count.{}", reg, kChannelLetters[c]));
     if (ch < 0) ch = find(fmt::format("{}.{}", reg, kChannelLetters[c]));
     if (ch < 0) {
-      *reason = fmt::format("'{}': expected channel {}.{}, found none", path, reg, kChannelLetters[c]);
+      *reason =
+          fmt::format("'{}': expected channel {}.{}, found none", path, reg, kChannelLetters[c]);
       return std::nullopt;
     }
     const size_t n = static_cast<size_t>(spec.width) * static_cast<size_t>(spec.height);
@@ -137,7 +138,8 @@ json StageIndexJson(const std::vector<StageImage>& stages) {
   return json{{"stages", rows}};
 }
 
-std::optional<std::vector<StageEntry>> ReadStageIndex(const std::string& ref_dir, std::string* reason) {
+std::optional<std::vector<StageEntry>> ReadStageIndex(const std::string& ref_dir,
+                                                      std::string* reason) {
   const std::string path = (fs::path(ref_dir) / kStagesDir / kStageIndexFile).string();
   std::string text, why;
   if (!ReadFileLimited(path, kMaxJsonBytes, &text, &why)) {
@@ -192,25 +194,25 @@ json ProvenanceJson(const GoldenCase& c, const CaseRender& r, engine::EngineKind
   std::set<std::string> seen;
   for (const std::string& name : r.profiles)
     if (seen.insert(name).second) profiles.push_back(name);
-  return json{{"ps1x_version", p.ps1x_version},
-              {"case", c.name},
-              {"kind", c.kind == CaseKind::kRun ? "run" : "scene"},
-              // As case.json names it (relative to the case), so the file does not depend on
-              // where the repository was checked out.
-              {"source", fs::path(c.kind == CaseKind::kRun ? c.shader : c.scene)
-                             .lexically_relative(c.dir)
-                             .string()},
-              {"shader_version", r.version.empty() ? json(nullptr) : json(r.version)},
-              {"profile", profiles},
-              {"engine", engine::EngineName(kind)},
-              // The backend and renderer matter to the GL engines only.
-              {"backend", gl && !p.backend.empty() ? json(p.backend) : json(nullptr)},
-              {"renderer", gl && !p.renderer.empty() ? json(p.renderer) : json(nullptr)},
-              {"width", r.exact.width},
-              {"height", r.exact.height},
-              {"stage_dumps", r.stages.size()},
-              {"date", p.date.empty() ? UtcNow() : p.date},
-              {"command", p.command}};
+  return json{
+      {"ps1x_version", p.ps1x_version},
+      {"case", c.name},
+      {"kind", c.kind == CaseKind::kRun ? "run" : "scene"},
+      // As case.json names it (relative to the case), so the file does not depend on
+      // where the repository was checked out.
+      {"source",
+       fs::path(c.kind == CaseKind::kRun ? c.shader : c.scene).lexically_relative(c.dir).string()},
+      {"shader_version", r.version.empty() ? json(nullptr) : json(r.version)},
+      {"profile", profiles},
+      {"engine", engine::EngineName(kind)},
+      // The backend and renderer matter to the GL engines only.
+      {"backend", gl && !p.backend.empty() ? json(p.backend) : json(nullptr)},
+      {"renderer", gl && !p.renderer.empty() ? json(p.renderer) : json(nullptr)},
+      {"width", r.exact.width},
+      {"height", r.exact.height},
+      {"stage_dumps", r.stages.size()},
+      {"date", p.date.empty() ? UtcNow() : p.date},
+      {"command", p.command}};
 }
 
 std::optional<UpdateResult> UpdateReferences(const GoldenCase& c, const std::string& variant,
@@ -265,8 +267,10 @@ std::optional<UpdateResult> UpdateReferences(const GoldenCase& c, const std::str
     const std::string path = (stages_dir / s.file).string();
     std::string why;
     std::optional<RegisterPlane> old_plane =
-        fs::exists(path, ec) ? ReadRegisterExr(path, s.plane.name, s.plane.mask, &why) : std::nullopt;
-    if (old_plane && old_plane->denominator == s.plane.denominator && SamePlane(*old_plane, s.plane))
+        fs::exists(path, ec) ? ReadRegisterExr(path, s.plane.name, s.plane.mask, &why)
+                             : std::nullopt;
+    if (old_plane && old_plane->denominator == s.plane.denominator &&
+        SamePlane(*old_plane, s.plane))
       continue;
     out.changes.push_back(fmt::format("{} stages/{}", old_plane ? "changed" : "new", s.file));
     if (std::string w = WriteRegisterExr(path, s.plane, true); !w.empty()) {
@@ -279,8 +283,8 @@ std::optional<UpdateResult> UpdateReferences(const GoldenCase& c, const std::str
     const std::string index = StageIndexJson(r.stages).dump(1) + "\n";
     std::string old_index, why;
     if (!ReadFileLimited(index_path, kMaxJsonBytes, &old_index, &why) || old_index != index) {
-      out.changes.push_back(fmt::format("{} stages/{}", old_index.empty() ? "new" : "changed",
-                                        kStageIndexFile));
+      out.changes.push_back(
+          fmt::format("{} stages/{}", old_index.empty() ? "new" : "changed", kStageIndexFile));
       if (std::string w = WriteFileAtomic(index_path, index); !w.empty()) {
         *reason = w;
         return std::nullopt;

@@ -3,11 +3,10 @@
 // temporary and renamed (design.md decision 7) - with provenance next to it.
 #pragma once
 
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "golden/case.h"
 #include "golden/render.h"
@@ -39,7 +38,8 @@ std::optional<FloatImage> ReadUnorm8Image(const std::string& path, std::string* 
 std::optional<RegisterPlane> ReadRegisterExr(const std::string& path, const std::string& reg,
                                              uint8_t mask, std::string* reason);
 
-std::optional<std::vector<StageEntry>> ReadStageIndex(const std::string& ref_dir, std::string* reason);
+std::optional<std::vector<StageEntry>> ReadStageIndex(const std::string& ref_dir,
+                                                      std::string* reason);
 nlohmann::json StageIndexJson(const std::vector<StageImage>& stages);
 
 // Where and how a reference was made (issue 8: ps1x version, profile, engine, backend, Mesa).

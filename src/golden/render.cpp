@@ -1,10 +1,10 @@
 #include "golden/render.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-
-#include <fmt/format.h>
 
 #include "asm/parser.h"
 #include "asm/printer.h"
@@ -21,7 +21,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string VersionText(const Version& v) { return fmt::format("ps.{}.{}", v.major, v.minor); }
+std::string VersionText(const Version& v) {
+  return fmt::format("ps.{}.{}", v.major, v.minor);
+}
 
 std::string FirstError(const Diagnostics& diags, std::string_view text) {
   for (const Diagnostic& d : diags)
@@ -117,8 +119,10 @@ std::optional<CaseRender> RenderRun(const GoldenCase& c, engine::EngineKind kind
     Diagnostics pd;
     profile = ResolveProfile(setup.profile, &pd);
     if (!profile) {
-      *reason = fmt::format("--profile: expected a built-in profile name or a profile JSON file, "
-                            "found '{}'", setup.profile);
+      *reason = fmt::format(
+          "--profile: expected a built-in profile name or a profile JSON file, "
+          "found '{}'",
+          setup.profile);
       return std::nullopt;
     }
   }
@@ -156,7 +160,9 @@ std::optional<CaseRender> RenderRun(const GoldenCase& c, engine::EngineKind kind
       r.unorm8.pixels[4 * i + static_cast<size_t>(ch)] =
           static_cast<float>(RegisterToUnorm8(count, *profile)) / 255.0f;
     }
-  if (c.stages) AddStages(run, program, -1, "", "", [](size_t) { return true; }, &r.stages);
+  if (c.stages)
+    AddStages(
+        run, program, -1, "", "", [](size_t) { return true; }, &r.stages);
   r.profiles = {profile->name};
   r.version = VersionText(program.version);
   r.milliseconds = out->milliseconds;
@@ -194,7 +200,8 @@ std::optional<CaseRender> RenderSceneCase(const GoldenCase& c, engine::EngineKin
   r.unorm8 = NewImage(jobs.width, jobs.height);
   const size_t n = static_cast<size_t>(jobs.width) * static_cast<size_t>(jobs.height);
   for (size_t p = 0; p < n && p < sr->image.size(); ++p)
-    for (int ch = 0; ch < 4; ++ch) r.exact.pixels[4 * p + static_cast<size_t>(ch)] = sr->image[p][ch];
+    for (int ch = 0; ch < 4; ++ch)
+      r.exact.pixels[4 * p + static_cast<size_t>(ch)] = sr->image[p][ch];
   // The 8-bit target: each owned pixel through its object's profile, exactly as `-o x.png`; the
   // background as an 8-bit clear colour, floor(clamp(v, 0, 1) * 255 + 0.5).
   for (size_t p = 0; p < n; ++p) {
@@ -211,7 +218,8 @@ std::optional<CaseRender> RenderSceneCase(const GoldenCase& c, engine::EngineKin
       if (job != nullptr && p < run->r0.values.size()) {
         byte = RegisterToUnorm8(run->r0.values[p][ch], job->profile);
       } else {
-        byte = static_cast<int>(std::floor(std::clamp(jobs.background[ch], 0.0f, 1.0f) * 255.0f + 0.5f));
+        byte = static_cast<int>(
+            std::floor(std::clamp(jobs.background[ch], 0.0f, 1.0f) * 255.0f + 0.5f));
       }
       r.unorm8.pixels[4 * p + static_cast<size_t>(ch)] = static_cast<float>(byte) / 255.0f;
     }
@@ -222,8 +230,9 @@ std::optional<CaseRender> RenderSceneCase(const GoldenCase& c, engine::EngineKin
     if (!c.stages) continue;
     const std::string prefix = jobs.jobs.size() > 1 ? fmt::format("o{:02d}_", job.object) : "";
     const int object = job.object;
-    AddStages(sr->outputs[j].result, job.program, object, job.name, prefix,
-              [&](size_t i) { return i < jobs.owner.size() && jobs.owner[i] == object; }, &r.stages);
+    AddStages(
+        sr->outputs[j].result, job.program, object, job.name, prefix,
+        [&](size_t i) { return i < jobs.owner.size() && jobs.owner[i] == object; }, &r.stages);
   }
   r.milliseconds = sr->milliseconds;
   return r;
@@ -235,10 +244,8 @@ std::optional<CaseRender> RenderCase(const GoldenCase& c, engine::EngineKind eng
                                      engine::Session& session, const RunArgsParser& parse_args,
                                      std::string* reason, bool* input_error) {
   switch (c.kind) {
-    case CaseKind::kRun:
-      return RenderRun(c, engine_kind, session, parse_args, reason, input_error);
-    case CaseKind::kScene:
-      return RenderSceneCase(c, engine_kind, session, reason, input_error);
+    case CaseKind::kRun: return RenderRun(c, engine_kind, session, parse_args, reason, input_error);
+    case CaseKind::kScene: return RenderSceneCase(c, engine_kind, session, reason, input_error);
   }
   *reason = "unknown case kind";
   *input_error = true;

@@ -17,18 +17,18 @@ namespace ps1x::golden {
 // One register one stage wrote, over the whole frame. Values are grid counts (reals under
 // `float`); pixels the job does not own (scenes) are zero, so only owned pixels can differ.
 struct StageImage {
-  std::string file;          // "stage03_r0.exr"; scenes with several objects: "o02_stage03_r0.exr"
-  int object = -1;           // scene object index; -1 for a run case
+  std::string file;  // "stage03_r0.exr"; scenes with several objects: "o02_stage03_r0.exr"
+  int object = -1;   // scene object index; -1 for a run case
   std::string object_name;
-  int stage = 0;             // Plan::stages index
+  int stage = 0;                  // Plan::stages index
   std::vector<std::string> text;  // the stage's asm lines
-  RegisterPlane plane;       // name = register ("r0"), denominator = the grid's
+  RegisterPlane plane;            // name = register ("r0"), denominator = the grid's
 };
 
 struct CaseRender {
-  FloatImage exact;  // 4 channels: r0 as reals (count / D as one float32 division)
-  FloatImage unorm8; // 4 channels: the 8-bit target's bytes / 255 (exact in float)
-  std::vector<StageImage> stages;  // in execution order; empty unless the case keeps stages
+  FloatImage exact;                   // 4 channels: r0 as reals (count / D as one float32 division)
+  FloatImage unorm8;                  // 4 channels: the 8-bit target's bytes / 255 (exact in float)
+  std::vector<StageImage> stages;     // in execution order; empty unless the case keeps stages
   std::vector<std::string> profiles;  // profile names used (one per run; per object for scenes)
   std::string version;                // "ps.1.1" (run cases)
   double milliseconds = 0;            // engine time

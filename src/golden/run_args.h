@@ -10,13 +10,13 @@
 //   - relative --texture files and --profile .json files are resolved against the case folder.
 #pragma once
 
+#include <fmt/format.h>
+
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <filesystem>
 #include <string>
 #include <vector>
-
-#include <CLI/CLI.hpp>
-#include <fmt/format.h>
 
 #include "cli/run_options.h"
 #include "golden/case.h"
@@ -40,10 +40,13 @@ inline std::string ParseRunArgs(const std::string& shader, const std::vector<std
   } catch (const CLI::ParseError& e) {
     return e.what();
   }
-  for (const char* owned : {"--engine", "--backend", "--output", "--dump", "--trace", "--json", "--force"})
+  for (const char* owned :
+       {"--engine", "--backend", "--output", "--dump", "--trace", "--json", "--force"})
     if (app.count(owned) > 0)
-      return fmt::format("{} is not allowed in a golden case (the case sets the engine; "
-                         "`ps1x golden` writes the outputs)", owned);
+      return fmt::format(
+          "{} is not allowed in a golden case (the case sets the engine; "
+          "`ps1x golden` writes the outputs)",
+          owned);
   auto resolve = [&](const std::string& p) {
     return fs::path(p).is_absolute() ? p : (fs::path(base_dir) / p).lexically_normal().string();
   };

@@ -1,11 +1,11 @@
 #include "profile/profile.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <fstream>
-#include <set>
-
-#include <fmt/format.h>
 #include <nlohmann/json.hpp>
+#include <set>
 
 #include "common/atomic_file.h"
 
@@ -75,7 +75,8 @@ std::vector<Profile> MakeBuiltins() {
   {
     Profile f;
     f.name = "float";
-    f.summary = "No quantization or range clamp (what Wine and DXVK run); constants, colours, _sat kept";
+    f.summary =
+        "No quantization or range clamp (what Wine and DXVK run); constants, colours, _sat kept";
     f.assumptions =
         "Registers are 32-bit floats with no grid and no range clamp, as modern translators run "
         "ps.1.x. Still clamps constants to [-1,1] (real hardware and Wine do, ps1x-reference.md "
@@ -122,7 +123,8 @@ std::optional<Profile> LoadProfileFile(const std::string& path, Diagnostics* dia
   try {
     j = json::parse(text);
   } catch (const json::parse_error& e) {
-    Err(diags, path, "R002", fmt::format("expected a JSON object, found invalid JSON: {}", e.what()));
+    Err(diags, path, "R002",
+        fmt::format("expected a JSON object, found invalid JSON: {}", e.what()));
     return std::nullopt;
   }
   if (!j.is_object()) {
@@ -130,15 +132,19 @@ std::optional<Profile> LoadProfileFile(const std::string& path, Diagnostics* dia
     return std::nullopt;
   }
   static const std::set<std::string> kKeys = {
-      "name", "summary", "assumptions", "versions", "grid_denominator", "range_min", "range_max",
-      "rounding", "texture_bits", "color_bits", "clamp_constants", "unsigned_mapping_clamps"};
+      "name",       "summary",          "assumptions",
+      "versions",   "grid_denominator", "range_min",
+      "range_max",  "rounding",         "texture_bits",
+      "color_bits", "clamp_constants",  "unsigned_mapping_clamps"};
   size_t before = diags->size();
   for (auto it = j.begin(); it != j.end(); ++it)
     if (!kKeys.count(it.key()))
-      Err(diags, path, "R003", fmt::format("unknown key '{}'; expected one of: name, summary, "
-                                           "assumptions, versions, grid_denominator, range_min, "
-                                           "range_max, rounding, texture_bits, color_bits, "
-                                           "clamp_constants, unsigned_mapping_clamps", it.key()));
+      Err(diags, path, "R003",
+          fmt::format("unknown key '{}'; expected one of: name, summary, "
+                      "assumptions, versions, grid_denominator, range_min, "
+                      "range_max, rounding, texture_bits, color_bits, "
+                      "clamp_constants, unsigned_mapping_clamps",
+                      it.key()));
   Profile p;
   auto get_string = [&](const char* key, std::string* out, bool required) {
     if (!j.contains(key)) {
@@ -146,7 +152,8 @@ std::optional<Profile> LoadProfileFile(const std::string& path, Diagnostics* dia
       return;
     }
     if (!j[key].is_string())
-      Err(diags, path, "R005", fmt::format("'{}': expected a string, found {}", key, j[key].type_name()));
+      Err(diags, path, "R005",
+          fmt::format("'{}': expected a string, found {}", key, j[key].type_name()));
     else
       *out = j[key].get<std::string>();
   };
@@ -156,7 +163,8 @@ std::optional<Profile> LoadProfileFile(const std::string& path, Diagnostics* dia
       return;
     }
     if (!j[key].is_number_integer()) {
-      Err(diags, path, "R005", fmt::format("'{}': expected an integer, found {}", key, j[key].dump()));
+      Err(diags, path, "R005",
+          fmt::format("'{}': expected an integer, found {}", key, j[key].dump()));
       return;
     }
     long v = j[key].get<long>();
@@ -169,7 +177,8 @@ std::optional<Profile> LoadProfileFile(const std::string& path, Diagnostics* dia
   auto get_bool = [&](const char* key, bool* out) {
     if (!j.contains(key)) return;
     if (!j[key].is_boolean())
-      Err(diags, path, "R005", fmt::format("'{}': expected true or false, found {}", key, j[key].dump()));
+      Err(diags, path, "R005",
+          fmt::format("'{}': expected true or false, found {}", key, j[key].dump()));
     else
       *out = j[key].get<bool>();
   };
@@ -188,45 +197,62 @@ std::optional<Profile> LoadProfileFile(const std::string& path, Diagnostics* dia
   get_bool("unsigned_mapping_clamps", &p.unsigned_mapping_clamps);
   if (j.contains("rounding")) {
     std::string r = j["rounding"].is_string() ? j["rounding"].get<std::string>() : "";
-    if (r == "nearest") p.rounding = Rounding::kNearest;
-    else if (r == "truncate") p.rounding = Rounding::kTruncate;
-    else Err(diags, path, "R006", fmt::format("'rounding': expected \"nearest\" or \"truncate\", found {}", j["rounding"].dump()));
+    if (r == "nearest")
+      p.rounding = Rounding::kNearest;
+    else if (r == "truncate")
+      p.rounding = Rounding::kTruncate;
+    else
+      Err(diags, path, "R006",
+          fmt::format("'rounding': expected \"nearest\" or \"truncate\", found {}",
+                      j["rounding"].dump()));
   }
   if (!j.contains("versions")) {
     Err(diags, path, "R004", "missing required key 'versions'");
   } else if (!j["versions"].is_array() || j["versions"].empty()) {
-    Err(diags, path, "R005", fmt::format("'versions': expected a non-empty array such as [\"1.1\", \"1.4\"], found {}", j["versions"].dump()));
+    Err(diags, path, "R005",
+        fmt::format("'versions': expected a non-empty array such as [\"1.1\", \"1.4\"], found {}",
+                    j["versions"].dump()));
   } else {
     for (size_t i = 0; i < j["versions"].size(); ++i) {
       const auto& v = j["versions"][i];
-      static const std::pair<const char*, int> kVersions[] = {{"1.1", 11}, {"1.2", 12}, {"1.3", 13}, {"1.4", 14}};
+      static const std::pair<const char*, int> kVersions[] = {
+          {"1.1", 11}, {"1.2", 12}, {"1.3", 13}, {"1.4", 14}};
       int num = 0;
       if (v.is_string())
         for (const auto& [s, n] : kVersions)
           if (v.get<std::string>() == s) num = n;
       if (num == 0)
-        Err(diags, path, "R006", fmt::format("'versions[{}]': expected \"1.1\", \"1.2\", \"1.3\" or \"1.4\", found {}", i, v.dump()));
+        Err(diags, path, "R006",
+            fmt::format("'versions[{}]': expected \"1.1\", \"1.2\", \"1.3\" or \"1.4\", found {}",
+                        i, v.dump()));
       else
         p.versions.push_back(num);
     }
   }
   if (!is_float && p.range_min > -p.grid_denominator)
-    Err(diags, path, "R007", fmt::format("'range_min': expected at most -grid_denominator ({}) so that -1.0 is representable, found {}", -p.grid_denominator, p.range_min));
+    Err(diags, path, "R007",
+        fmt::format("'range_min': expected at most -grid_denominator ({}) so that -1.0 is "
+                    "representable, found {}",
+                    -p.grid_denominator, p.range_min));
   if (!is_float && p.range_max < p.grid_denominator)
-    Err(diags, path, "R007", fmt::format("'range_max': expected at least grid_denominator ({}) so that 1.0 is representable, found {}", p.grid_denominator, p.range_max));
+    Err(diags, path, "R007",
+        fmt::format("'range_max': expected at least grid_denominator ({}) so that 1.0 is "
+                    "representable, found {}",
+                    p.grid_denominator, p.range_max));
   if (diags->size() != before) return std::nullopt;
   return p;
 }
 
 std::optional<Profile> ResolveProfile(const std::string& name_or_path, Diagnostics* diags) {
   if (const Profile* p = FindBuiltinProfile(name_or_path)) return *p;
-  bool looks_like_file = name_or_path.find('/') != std::string::npos ||
-                         (name_or_path.size() > 5 &&
-                          name_or_path.compare(name_or_path.size() - 5, 5, ".json") == 0);
+  bool looks_like_file =
+      name_or_path.find('/') != std::string::npos ||
+      (name_or_path.size() > 5 && name_or_path.compare(name_or_path.size() - 5, 5, ".json") == 0);
   if (looks_like_file) return LoadProfileFile(name_or_path, diags);
   std::string names;
   for (const auto& p : BuiltinProfiles()) names += (names.empty() ? "" : ", ") + p.name;
-  Err(diags, "", "R000", fmt::format("unknown profile '{}'; expected one of {} or a .json file", name_or_path, names));
+  Err(diags, "", "R000",
+      fmt::format("unknown profile '{}'; expected one of {} or a .json file", name_or_path, names));
   return std::nullopt;
 }
 

@@ -2,11 +2,10 @@
 // Built-in profiles are a table (profile.cpp); users may load more from JSON.
 #pragma once
 
+#include <nlohmann/json_fwd.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json_fwd.hpp>
 
 #include "common/diagnostic.h"
 
@@ -19,9 +18,9 @@ enum class Rounding {
 };
 
 struct Profile {
-  std::string name;         // "nv2x"
-  std::string summary;      // one line
-  std::string assumptions;  // what is known, what is assumed, with sources (ps1x-reference.md)
+  std::string name;           // "nv2x"
+  std::string summary;        // one line
+  std::string assumptions;    // what is known, what is assumed, with sources (ps1x-reference.md)
   std::vector<int> versions;  // ps versions it runs: 11, 12, 13, 14
 
   // Grid: a register component is an integer count k of steps of 1/grid_denominator.
@@ -35,7 +34,8 @@ struct Profile {
   // colour_bits of precision; both are converted to the grid with `rounding`.
   int texture_bits = 8;
   int color_bits = 8;
-  bool clamp_constants = true;  // constants clamped to [-1,1] (ps1x-reference.md 2.1), then quantized
+  bool clamp_constants =
+      true;  // constants clamped to [-1,1] (ps1x-reference.md 2.1), then quantized
 
   // NV register combiners' unsigned input mappings floor negative inputs at 0 before
   // _bias, _bx2 and 1-x (ps1x-reference.md 6.3, NVRC Table 4).

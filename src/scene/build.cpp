@@ -1,10 +1,10 @@
 #include "scene/build.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-
-#include <fmt/format.h>
 #include <glm/geometric.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -62,14 +62,16 @@ std::optional<Plane<glm::vec4>> ReadColorPlane(const Scene& s, const TextureSpec
     return std::nullopt;
   }
   if (tex->width != tex->height) {
-    Error(d, s, "S101", fmt::format("{}: expected a square texture, found {}x{}", key, tex->width, tex->height));
+    Error(d, s, "S101",
+          fmt::format("{}: expected a square texture, found {}x{}", key, tex->width, tex->height));
     return std::nullopt;
   }
   Plane<glm::vec4> p;
   p.size = tex->width;
   p.values.resize(static_cast<size_t>(p.size * p.size));
   for (size_t i = 0; i < p.values.size(); ++i)
-    for (int c = 0; c < 4; ++c) p.values[i][c] = tex->texels[4 * i + static_cast<size_t>(c)] / 255.0f;
+    for (int c = 0; c < 4; ++c)
+      p.values[i][c] = tex->texels[4 * i + static_cast<size_t>(c)] / 255.0f;
   return p;
 }
 
@@ -85,7 +87,9 @@ glm::vec3 ToLight(const Light& l, const glm::vec3& p) {
 }
 
 // 0.5 (v + 1): a signed unit vector as a colour (technique.md section 5).
-glm::vec4 Encode(const glm::vec3& v) { return glm::vec4(0.5f * (v + 1.0f), 1.0f); }
+glm::vec4 Encode(const glm::vec3& v) {
+  return glm::vec4(0.5f * (v + 1.0f), 1.0f);
+}
 
 glm::vec3 InTangentSpace(const Vertex& v, const glm::vec3& w) {
   return {glm::dot(w, v.tangent), glm::dot(w, v.bitangent), glm::dot(w, v.normal)};
@@ -99,15 +103,16 @@ bool SamplesStage(const Plan& plan, int stage) {
 
 glm::mat4 ViewProjection(const Scene& s) {
   glm::mat4 view = glm::lookAt(s.camera.eye, s.camera.target, s.camera.up);
-  glm::mat4 proj = glm::perspective(glm::radians(s.camera.fov_degrees),
-                                    static_cast<float>(s.width) / static_cast<float>(s.height),
-                                    0.1f, 100.0f);
+  glm::mat4 proj =
+      glm::perspective(glm::radians(s.camera.fov_degrees),
+                       static_cast<float>(s.width) / static_cast<float>(s.height), 0.1f, 100.0f);
   return proj * view;
 }
 
 }  // namespace
 
-std::optional<SceneJobs> BuildScene(const Scene& s, const BuildOptions& options, Diagnostics* diags) {
+std::optional<SceneJobs> BuildScene(const Scene& s, const BuildOptions& options,
+                                    Diagnostics* diags) {
   const size_t before = diags->size();
   SceneJobs out;
   out.width = s.width;
@@ -115,9 +120,14 @@ std::optional<SceneJobs> BuildScene(const Scene& s, const BuildOptions& options,
   out.background = s.background;
   const Light& light = s.lights.front();
   if (s.lights.size() > 1)
-    diags->push_back({Severity::kWarning, "S110", s.file, {},
-                      fmt::format("lights: the generated shaders light with one light; using lights[0] "
-                                  "and ignoring {} more", s.lights.size() - 1)});
+    diags->push_back(
+        {Severity::kWarning,
+         "S110",
+         s.file,
+         {},
+         fmt::format("lights: the generated shaders light with one light; using lights[0] "
+                     "and ignoring {} more",
+                     s.lights.size() - 1)});
 
   // Rasterize every object once, with depth, so each pixel has one owner.
   Framebuffer fb = MakeFramebuffer(s.width, s.height);
@@ -152,7 +162,8 @@ std::optional<SceneJobs> BuildScene(const Scene& s, const BuildOptions& options,
     job.object = static_cast<int>(i);
     job.name = o.name;
     job.covered = covered;
-    std::string profile_name = !options.profile.empty() ? options.profile : o.profile.value_or(s.profile);
+    std::string profile_name =
+        !options.profile.empty() ? options.profile : o.profile.value_or(s.profile);
     Diagnostics pd;
     auto profile = ResolveProfile(profile_name, &pd);
     if (!profile) {
@@ -164,12 +175,15 @@ std::optional<SceneJobs> BuildScene(const Scene& s, const BuildOptions& options,
     // Material maps (float), only those the material names; exponent map only when per-pixel.
     const bool per_pixel = mat.exponent_map.kind != TextureSpec::Kind::kNone;
     if (mat.normal_map.kind == TextureSpec::Kind::kFile) {
-      Error(diags, s, "S103", fmt::format("{}.material.normal_map: normal map files are not supported yet; "
-                                          "expected {{\"procedural\": \"wrinkled\"}} or no normal map", key));
+      Error(diags, s, "S103",
+            fmt::format("{}.material.normal_map: normal map files are not supported yet; "
+                        "expected {{\"procedural\": \"wrinkled\"}} or no normal map",
+                        key));
       continue;
     }
     if (per_pixel && mat.exponent_map.kind != TextureSpec::Kind::kFaceted) {
-      Error(diags, s, "S103", fmt::format("{}.material.exponent_map: expected {{\"procedural\": \"faceted\"}}", key));
+      Error(diags, s, "S103",
+            fmt::format("{}.material.exponent_map: expected {{\"procedural\": \"faceted\"}}", key));
       continue;
     }
 
@@ -195,9 +209,11 @@ std::optional<SceneJobs> BuildScene(const Scene& s, const BuildOptions& options,
       }
       if (gen.use == power::ShaderUse::kSpot) {
         if (o.type == Object::Type::kSphere || !light.spot_axis || light.directional) {
-          Error(diags, s, "S104", fmt::format("{}.material.use: \"spot\" needs a plane or quad lit by a "
-                                              "point light with a \"spot\" cone (its tangent frame must be "
-                                              "constant so the axis is one constant)", key));
+          Error(diags, s, "S104",
+                fmt::format("{}.material.use: \"spot\" needs a plane or quad lit by a "
+                            "point light with a \"spot\" cone (its tangent frame must be "
+                            "constant so the axis is one constant)",
+                            key));
           continue;
         }
         // The cone test is (surface-to-light) . (-axis) in the plane's constant tangent frame.
@@ -212,9 +228,11 @@ std::optional<SceneJobs> BuildScene(const Scene& s, const BuildOptions& options,
         continue;
       }
       job.shader_text = shader->text;
-      job.shader_origin = fmt::format("generated: {}, {}, m = {}", power::ShaderUseName(gen.use),
-                                      per_pixel ? fmt::format("n in [{:g}, {:g}] per pixel", gen.n_min, gen.n_max)
-                                                : fmt::format("n = {:g}", mat.n), mat.m);
+      job.shader_origin =
+          fmt::format("generated: {}, {}, m = {}", power::ShaderUseName(gen.use),
+                      per_pixel ? fmt::format("n in [{:g}, {:g}] per pixel", gen.n_min, gen.n_max)
+                                : fmt::format("n = {:g}", mat.n),
+                      mat.m);
     } else {
       std::string path = Resolve(s, mat.shader), why;
       if (!ReadFileLimited(path, kMaxShaderBytes, &job.shader_text, &why)) {
@@ -242,7 +260,8 @@ std::optional<SceneJobs> BuildScene(const Scene& s, const BuildOptions& options,
     px.height = s.height;
     px.background = s.background;
     px.coverage.assign(fb.owner.size(), 0);
-    for (size_t p = 0; p < fb.owner.size(); ++p) px.coverage[p] = fb.owner[p] == static_cast<int>(i);
+    for (size_t p = 0; p < fb.owner.size(); ++p)
+      px.coverage[p] = fb.owner[p] == static_cast<int>(i);
     px.color[0] = fb.color0;
     px.color[1] = fb.color1;
     for (int t = 0; t < kMaxTextureStages; ++t)
@@ -256,8 +275,10 @@ std::optional<SceneJobs> BuildScene(const Scene& s, const BuildOptions& options,
     // (rgb) + A' (alpha), stage 1 = diffuse colour, stage 2 = specular colour.
     job.normals = NormalMap(mat.normal_map);
     job.exponents = ExponentMap(mat.exponent_map, mat.n);
-    auto diffuse = MaterialColor(s, mat.diffuse_map, mat.diffuse, key + ".material.diffuse_map", diags);
-    auto specular = MaterialColor(s, mat.specular_map, mat.specular, key + ".material.specular_map", diags);
+    auto diffuse =
+        MaterialColor(s, mat.diffuse_map, mat.diffuse, key + ".material.diffuse_map", diags);
+    auto specular =
+        MaterialColor(s, mat.specular_map, mat.specular, key + ".material.specular_map", diags);
     if (!diffuse || !specular) continue;
     job.diffuse = *diffuse;
     job.specular = *specular;
@@ -283,12 +304,15 @@ std::optional<SceneJobs> BuildScene(const Scene& s, const BuildOptions& options,
           Diagnostics td;
           auto tr = power::TranslateTexture(em, gen.chain, &td);
           if (!tr || tr->out_of_range > 0) {
-            Error(diags, s, "S106",
-                  tr ? fmt::format("{}.material.exponent_map: {} texels have n outside [{}, {:.2f}] "
-                                   "(first at {},{}); expected n_min >= m and n_max <= MaxN",
-                                   key, tr->out_of_range, mat.m, tr->max_n,
-                                   tr->first_out_of_range.front().first, tr->first_out_of_range.front().second)
-                     : fmt::format("{}.material.exponent_map: {}", key, td.empty() ? "cannot translate" : td[0].message));
+            Error(
+                diags, s, "S106",
+                tr ? fmt::format("{}.material.exponent_map: {} texels have n outside [{}, {:.2f}] "
+                                 "(first at {},{}); expected n_min >= m and n_max <= MaxN",
+                                 key, tr->out_of_range, mat.m, tr->max_n,
+                                 tr->first_out_of_range.front().first,
+                                 tr->first_out_of_range.front().second)
+                   : fmt::format("{}.material.exponent_map: {}", key,
+                                 td.empty() ? "cannot translate" : td[0].message));
             failed = true;
             break;
           }
@@ -298,7 +322,8 @@ std::optional<SceneJobs> BuildScene(const Scene& s, const BuildOptions& options,
           for (int x = 0; x < size; ++x) {
             size_t idx = static_cast<size_t>(y * size + x);
             glm::vec3 n = job.normals.At(x * job.normals.size / size, y * job.normals.size / size);
-            for (int c = 0; c < 3; ++c) t.texels[4 * idx + static_cast<size_t>(c)] = ToUnorm8(0.5f * (n[c] + 1.0f));
+            for (int c = 0; c < 3; ++c)
+              t.texels[4 * idx + static_cast<size_t>(c)] = ToUnorm8(0.5f * (n[c] + 1.0f));
             t.texels[4 * idx + 3] = alpha[idx];
           }
         b.texture = std::move(t);
@@ -321,7 +346,8 @@ std::optional<SceneJobs> BuildScene(const Scene& s, const BuildOptions& options,
     }
     out.jobs.push_back(std::move(job));
   }
-  if (HasErrors(Diagnostics(diags->begin() + static_cast<long>(before), diags->end()))) return std::nullopt;
+  if (HasErrors(Diagnostics(diags->begin() + static_cast<long>(before), diags->end())))
+    return std::nullopt;
   return out;
 }
 

@@ -22,14 +22,14 @@
 namespace ps1x::scene {
 
 struct ObjectJob {
-  int object = 0;        // index into Scene::objects
+  int object = 0;  // index into Scene::objects
   std::string name;
   std::string shader_text;
   std::string shader_origin;  // the .psh path, or "generated: phong, n = 32, m = 8"
   Program program;
   Plan plan;
   Profile profile;
-  ShaderInputs inputs;   // coverage = the pixels this object owns
+  ShaderInputs inputs;  // coverage = the pixels this object owns
   int64_t covered = 0;
   std::vector<int> textures_built;  // stages bound
   // What the generated Phong material was built from, for ExactPhong (float, not quantized).
@@ -43,7 +43,7 @@ struct ObjectJob {
 struct SceneJobs {
   int width = 0, height = 0;
   glm::vec4 background{0, 0, 0, 1};
-  std::vector<int> owner;     // per pixel: object index or -1
+  std::vector<int> owner;       // per pixel: object index or -1
   std::vector<ObjectJob> jobs;  // objects that cover at least one pixel, in scene order
   std::vector<int> skipped;     // objects that cover no pixel
 };

@@ -1,7 +1,6 @@
 #include "scene/geometry.h"
 
 #include <cmath>
-
 #include <glm/geometric.hpp>
 
 namespace ps1x::scene {
@@ -19,10 +18,13 @@ Mesh Sphere(const Object& o) {
     for (int seg = 0; seg <= o.segments; ++seg) {
       float u = static_cast<float>(seg) / static_cast<float>(o.segments);
       float phi = u * 2 * kPi;
-      glm::vec3 n{std::sin(theta) * std::sin(phi), std::cos(theta), std::sin(theta) * std::cos(phi)};
-      // dP/du is along (cos phi, 0, -sin phi); dP/dv along (cos theta sin phi, -sin theta, cos theta cos phi).
+      glm::vec3 n{std::sin(theta) * std::sin(phi), std::cos(theta),
+                  std::sin(theta) * std::cos(phi)};
+      // dP/du is along (cos phi, 0, -sin phi); dP/dv along (cos theta sin phi, -sin theta, cos
+      // theta cos phi).
       glm::vec3 t{std::cos(phi), 0, -std::sin(phi)};
-      glm::vec3 b{std::cos(theta) * std::sin(phi), -std::sin(theta), std::cos(theta) * std::cos(phi)};
+      glm::vec3 b{std::cos(theta) * std::sin(phi), -std::sin(theta),
+                  std::cos(theta) * std::cos(phi)};
       mesh.vertices.push_back({o.center + o.radius * n, n, t, b, {u, v}});
     }
   }
@@ -32,7 +34,8 @@ Mesh Sphere(const Object& o) {
       uint32_t a = ring * row + seg, b = a + 1, c = a + row, d = c + 1;
       // Seen from outside with u east and v south, (a, c, b) and (b, c, d) wind counter-clockwise.
       if (ring != 0) mesh.indices.insert(mesh.indices.end(), {a, c, b});
-      if (ring + 1 != static_cast<uint32_t>(o.rings)) mesh.indices.insert(mesh.indices.end(), {b, c, d});
+      if (ring + 1 != static_cast<uint32_t>(o.rings))
+        mesh.indices.insert(mesh.indices.end(), {b, c, d});
     }
   }
   return mesh;

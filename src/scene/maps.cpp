@@ -2,7 +2,6 @@
 
 #include <cmath>
 #include <cstdint>
-
 #include <glm/geometric.hpp>
 
 namespace ps1x::scene {
@@ -10,7 +9,9 @@ namespace ps1x::scene {
 namespace {
 constexpr double kTwoPi = 6.283185307179586;
 
-float Coord(int i, int size) { return (static_cast<float>(i) + 0.5f) / static_cast<float>(size); }
+float Coord(int i, int size) {
+  return (static_cast<float>(i) + 0.5f) / static_cast<float>(size);
+}
 }  // namespace
 
 float Hash01(int x, int y, unsigned seed) {
@@ -67,7 +68,8 @@ Plane<float> ExponentMap(const TextureSpec& spec, double constant_n) {
   const int f = spec.facets;
   for (int y = 0; y < p.size; ++y)
     for (int x = 0; x < p.size; ++x) {
-      float u = Coord(x, p.size) * static_cast<float>(f), v = Coord(y, p.size) * static_cast<float>(f);
+      float u = Coord(x, p.size) * static_cast<float>(f),
+            v = Coord(y, p.size) * static_cast<float>(f);
       int cu = static_cast<int>(std::floor(u)), cv = static_cast<int>(std::floor(v));
       float best = 1e9f;
       int best_u = 0, best_v = 0;
@@ -112,8 +114,7 @@ Plane<glm::vec4> ColorMap(const TextureSpec& spec, const glm::vec3& fallback) {
     case TextureSpec::Kind::kNone:
     case TextureSpec::Kind::kFile:  // files are read by the caller through OpenImageIO
     case TextureSpec::Kind::kWrinkled:
-    case TextureSpec::Kind::kFaceted:
-      break;
+    case TextureSpec::Kind::kFaceted: break;
   }
   p.size = 1;
   p.values = {glm::vec4(fallback, 1.0f)};

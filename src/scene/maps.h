@@ -3,10 +3,9 @@
 // every platform (a hash, not <random>'s implementation-defined distributions).
 #pragma once
 
-#include <vector>
-
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
+#include <vector>
 
 #include "scene/scene.h"
 

@@ -49,7 +49,8 @@ void Rasterize(const Mesh& mesh, const std::vector<VertexInputs>& inputs, const 
     glm::vec4 c = mvp * glm::vec4(mesh.vertices[i].position, 1.0f);
     usable[i] = c.w > 1e-6f;  // in front of the eye; triangles crossing it are dropped
     double w = usable[i] ? c.w : 1.0;
-    sv[i] = {(c.x / w * 0.5 + 0.5) * fb->width, (0.5 - c.y / w * 0.5) * fb->height, c.z / w, 1.0 / w};
+    sv[i] = {(c.x / w * 0.5 + 0.5) * fb->width, (0.5 - c.y / w * 0.5) * fb->height, c.z / w,
+             1.0 / w};
   }
   for (size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
     uint32_t i0 = mesh.indices[t], i1 = mesh.indices[t + 1], i2 = mesh.indices[t + 2];
@@ -75,7 +76,8 @@ void Rasterize(const Mesh& mesh, const std::vector<VertexInputs>& inputs, const 
         double l0 = w0 / area, l1 = w1 / area, l2 = w2 / area;  // screen-space barycentrics
         double z = l0 * a.z + l1 * b.z + l2 * c.z;
         if (z < -1 || z > 1) continue;  // outside the near/far planes
-        size_t idx = static_cast<size_t>(y) * static_cast<size_t>(fb->width) + static_cast<size_t>(x);
+        size_t idx =
+            static_cast<size_t>(y) * static_cast<size_t>(fb->width) + static_cast<size_t>(x);
         if (!(z < fb->depth[idx])) continue;
         // Perspective-correct weights.
         double p0 = l0 * a.inv_w, p1 = l1 * b.inv_w, p2 = l2 * c.inv_w;

@@ -7,10 +7,9 @@
 // culled; depth test nearest-wins; attributes interpolated perspective-correctly.
 #pragma once
 
-#include <vector>
-
 #include <glm/mat4x4.hpp>
 #include <glm/vec4.hpp>
+#include <vector>
 
 #include "scene/geometry.h"
 
@@ -24,8 +23,8 @@ struct VertexInputs {
 
 struct Framebuffer {
   int width = 0, height = 0;
-  std::vector<float> depth;        // NDC z in [-1, 1]; +inf where empty
-  std::vector<int> owner;          // object index that won the depth test, -1 where empty
+  std::vector<float> depth;  // NDC z in [-1, 1]; +inf where empty
+  std::vector<int> owner;    // object index that won the depth test, -1 where empty
   std::vector<glm::vec4> color0, color1, texcoord;
 };
 

@@ -1,12 +1,12 @@
 #include "scene/render.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <set>
 #include <tuple>
-
-#include <fmt/format.h>
 
 namespace ps1x::scene {
 
@@ -29,7 +29,10 @@ std::optional<SceneRender> RenderScene(const Scene& scene, const RenderOptions& 
     std::string why;
     auto run = session.Run(options.engine, req, &why);
     if (!run) {
-      diags->push_back({Severity::kError, "S120", scene.file, {},
+      diags->push_back({Severity::kError,
+                        "S120",
+                        scene.file,
+                        {},
                         fmt::format("objects[{}] ({}): engine {}: {}", job.object, job.name,
                                     engine::EngineName(options.engine), why)});
       return std::nullopt;
@@ -43,7 +46,9 @@ std::optional<SceneRender> RenderScene(const Scene& scene, const RenderOptions& 
 }
 
 namespace {
-int To8(float v) { return static_cast<int>(std::clamp(std::floor(v * 255.0f + 0.5f), 0.0f, 255.0f)); }
+int To8(float v) {
+  return static_cast<int>(std::clamp(std::floor(v * 255.0f + 0.5f), 0.0f, 255.0f));
+}
 }  // namespace
 
 Banding MeasureBanding(const SceneJobs& jobs, int object, const std::vector<glm::vec4>& image,
@@ -75,7 +80,8 @@ Banding MeasureBanding(const SceneJobs& jobs, int object, const std::vector<glm:
         const glm::vec4 &cn = image[at(nx, ny)], &en = exact[at(nx, ny)];
         int excess = 0;
         for (int ch = 0; ch < 3; ++ch)
-          excess = std::max(excess, std::abs((To8(cn[ch]) - To8(c[ch])) - (To8(en[ch]) - To8(e[ch]))));
+          excess =
+              std::max(excess, std::abs((To8(cn[ch]) - To8(c[ch])) - (To8(en[ch]) - To8(e[ch]))));
         b.largest_excess_step = std::max(b.largest_excess_step, excess);
         excess_sum += excess;
         ++pairs;

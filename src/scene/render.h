@@ -45,7 +45,7 @@ struct Banding {
   int distinct_levels = 0;        // rendered, in the highlight
   int distinct_levels_exact = 0;  // exact, same pixels
   int largest_excess_step = 0;
-  double mean_excess_step = 0;    // over adjacent pairs in the highlight
+  double mean_excess_step = 0;  // over adjacent pairs in the highlight
 };
 Banding MeasureBanding(const SceneJobs& jobs, int object, const std::vector<glm::vec4>& image,
                        const std::vector<glm::vec4>& exact, float highlight_threshold = 0.1f);

@@ -1,10 +1,10 @@
 // JSON -> Scene, strictly: every key is known, every value checked, every error names the key
 // path ("objects[2].material.m") and says what was expected and what was found.
-#include <cmath>
-#include <set>
-
 #include <fmt/format.h>
+
+#include <cmath>
 #include <nlohmann/json.hpp>
+#include <set>
 
 #include "common/atomic_file.h"
 #include "scene/scene.h"
@@ -49,12 +49,14 @@ class Reader {
     }
     double d = v.get<double>();
     if (d < lo || d > hi) {
-      Error("S005", Join(path, key), fmt::format("expected a number in [{}, {}], found {}", lo, hi, d));
+      Error("S005", Join(path, key),
+            fmt::format("expected a number in [{}, {}], found {}", lo, hi, d));
       return;
     }
     *out = static_cast<T>(d);
   }
-  void Integer(const json& j, const std::string& path, const char* key, int* out, long lo, long hi) {
+  void Integer(const json& j, const std::string& path, const char* key, int* out, long lo,
+               long hi) {
     if (!j.contains(key)) return;
     const json& v = j[key];
     if (!v.is_number_integer()) {
@@ -63,7 +65,8 @@ class Reader {
     }
     long x = v.get<long>();
     if (x < lo || x > hi) {
-      Error("S005", Join(path, key), fmt::format("expected an integer in [{}, {}], found {}", lo, hi, x));
+      Error("S005", Join(path, key),
+            fmt::format("expected an integer in [{}, {}], found {}", lo, hi, x));
       return;
     }
     *out = static_cast<int>(x);
@@ -131,14 +134,16 @@ class Reader {
   Diagnostics* m_diags;
 };
 
-void ReadTexture(Reader& r, const json& j, const std::string& path, TextureSpec* t, bool allow_faceted) {
+void ReadTexture(Reader& r, const json& j, const std::string& path, TextureSpec* t,
+                 bool allow_faceted) {
   if (j.is_string()) {
     t->kind = TextureSpec::Kind::kFile;
     t->file = j.get<std::string>();
     return;
   }
-  if (!r.Keys(j, path, {"file", "procedural", "color", "spot_color", "amplitude", "frequency",
-                        "facets", "n_min", "n_max", "size", "seed"}))
+  if (!r.Keys(j, path,
+              {"file", "procedural", "color", "spot_color", "amplitude", "frequency", "facets",
+               "n_min", "n_max", "size", "seed"}))
     return;
   std::string proc;
   r.String(j, path, "procedural", &proc, {"solid", "wrinkled", "faceted", "spotted"});
@@ -153,7 +158,9 @@ void ReadTexture(Reader& r, const json& j, const std::string& path, TextureSpec*
     t->kind = TextureSpec::Kind::kWrinkled;
   } else if (proc == "faceted") {
     t->kind = TextureSpec::Kind::kFaceted;
-    if (!allow_faceted) r.Error("S006", path + ".procedural", "\"faceted\" makes an exponent map; expected it under exponent_map only");
+    if (!allow_faceted)
+      r.Error("S006", path + ".procedural",
+              "\"faceted\" makes an exponent map; expected it under exponent_map only");
   } else if (proc == "spotted") {
     t->kind = TextureSpec::Kind::kSpotted;
   } else if (!j.contains("procedural")) {
@@ -171,25 +178,31 @@ void ReadTexture(Reader& r, const json& j, const std::string& path, TextureSpec*
   r.Integer(j, path, "seed", &seed, 0, 1L << 30);
   t->seed = static_cast<unsigned>(seed);
   if (t->n_min > t->n_max)
-    r.Error("S005", path, fmt::format("expected n_min <= n_max, found {} > {}", t->n_min, t->n_max));
+    r.Error("S005", path,
+            fmt::format("expected n_min <= n_max, found {} > {}", t->n_min, t->n_max));
 }
 
 void ReadMaterial(Reader& r, const json& j, const std::string& path, Material* m) {
-  if (!r.Keys(j, path, {"shader", "use", "n", "exponent_map", "m", "optimize", "normal_map",
-                        "diffuse_map", "specular_map", "ambient", "diffuse", "specular",
-                        "constants"}))
+  if (!r.Keys(j, path,
+              {"shader", "use", "n", "exponent_map", "m", "optimize", "normal_map", "diffuse_map",
+               "specular_map", "ambient", "diffuse", "specular", "constants"}))
     return;
   r.String(j, path, "shader", &m->shader);
   r.String(j, path, "use", &m->use, {"phong", "spot"});
   r.Number(j, path, "n", &m->n, 1, 1e4);
   r.Integer(j, path, "m", &m->m, 1, 16);
   if (m->m & (m->m - 1))
-    r.Error("S005", path + ".m", fmt::format("expected a power of two (1, 2, 4, 8, 16), found {}", m->m));
+    r.Error("S005", path + ".m",
+            fmt::format("expected a power of two (1, 2, 4, 8, 16), found {}", m->m));
   r.Bool(j, path, "optimize", &m->optimize);
-  if (j.contains("exponent_map")) ReadTexture(r, j["exponent_map"], path + ".exponent_map", &m->exponent_map, true);
-  if (j.contains("normal_map")) ReadTexture(r, j["normal_map"], path + ".normal_map", &m->normal_map, false);
-  if (j.contains("diffuse_map")) ReadTexture(r, j["diffuse_map"], path + ".diffuse_map", &m->diffuse_map, false);
-  if (j.contains("specular_map")) ReadTexture(r, j["specular_map"], path + ".specular_map", &m->specular_map, false);
+  if (j.contains("exponent_map"))
+    ReadTexture(r, j["exponent_map"], path + ".exponent_map", &m->exponent_map, true);
+  if (j.contains("normal_map"))
+    ReadTexture(r, j["normal_map"], path + ".normal_map", &m->normal_map, false);
+  if (j.contains("diffuse_map"))
+    ReadTexture(r, j["diffuse_map"], path + ".diffuse_map", &m->diffuse_map, false);
+  if (j.contains("specular_map"))
+    ReadTexture(r, j["specular_map"], path + ".specular_map", &m->specular_map, false);
   r.Vector<3>(j, path, "ambient", &m->ambient.x, 0, 1);
   r.Vector<3>(j, path, "diffuse", &m->diffuse.x, 0, 1);
   r.Vector<3>(j, path, "specular", &m->specular.x, 0, 1);
@@ -197,7 +210,9 @@ void ReadMaterial(Reader& r, const json& j, const std::string& path, Material* m
     const json& c = j["constants"];
     std::string cpath = path + ".constants";
     if (!c.is_object()) {
-      r.Error("S002", cpath, fmt::format("expected an object such as {{\"c3\": [1,0,0,1]}}, found {}", Reader::Show(c)));
+      r.Error("S002", cpath,
+              fmt::format("expected an object such as {{\"c3\": [1,0,0,1]}}, found {}",
+                          Reader::Show(c)));
     } else {
       for (auto it = c.begin(); it != c.end(); ++it) {
         const std::string& k = it.key();
@@ -213,12 +228,13 @@ void ReadMaterial(Reader& r, const json& j, const std::string& path, Material* m
 }
 
 void ReadObject(Reader& r, const json& j, const std::string& path, Object* o) {
-  if (!r.Keys(j, path, {"name", "type", "center", "radius", "segments", "rings", "normal",
-                        "extent", "profile", "material"}))
+  if (!r.Keys(j, path,
+              {"name", "type", "center", "radius", "segments", "rings", "normal", "extent",
+               "profile", "material"}))
     return;
   std::string type = "sphere";
   r.String(j, path, "type", &type, {"sphere", "plane", "quad"});
-  o->type = type == "sphere" ? Object::Type::kSphere
+  o->type = type == "sphere"  ? Object::Type::kSphere
             : type == "plane" ? Object::Type::kPlane
                               : Object::Type::kQuad;
   r.String(j, path, "name", &o->name);
@@ -226,8 +242,8 @@ void ReadObject(Reader& r, const json& j, const std::string& path, Object* o) {
   r.Number(j, path, "radius", &o->radius, 1e-4, 1e4);
   r.Integer(j, path, "segments", &o->segments, 3, 1024);
   r.Integer(j, path, "rings", &o->rings, 2, 1024);
-  if (r.Vector<3>(j, path, "normal", &o->normal.x) &&
-      o->normal.x == 0 && o->normal.y == 0 && o->normal.z == 0)
+  if (r.Vector<3>(j, path, "normal", &o->normal.x) && o->normal.x == 0 && o->normal.y == 0 &&
+      o->normal.z == 0)
     r.Error("S005", path + ".normal", "expected a non-zero vector, found [0,0,0]");
   r.Vector<2>(j, path, "extent", &o->extent.x, 1e-4, 1e4);
   if (j.contains("profile")) {
@@ -235,18 +251,25 @@ void ReadObject(Reader& r, const json& j, const std::string& path, Object* o) {
     r.String(j, path, "profile", &p);
     o->profile = p;
   }
-  if (j.contains("material")) ReadMaterial(r, j["material"], path + ".material", &o->material);
-  else r.Error("S007", path, "missing required key 'material'");
+  if (j.contains("material"))
+    ReadMaterial(r, j["material"], path + ".material", &o->material);
+  else
+    r.Error("S007", path, "missing required key 'material'");
 }
 
 }  // namespace
 
-std::optional<Scene> ParseScene(const std::string& text, const std::string& file, Diagnostics* diags) {
+std::optional<Scene> ParseScene(const std::string& text, const std::string& file,
+                                Diagnostics* diags) {
   json j;
   try {
     j = json::parse(text);
   } catch (const json::parse_error& e) {
-    diags->push_back({Severity::kError, "S001", file, {}, fmt::format("expected JSON, found a syntax error: {}", e.what())});
+    diags->push_back({Severity::kError,
+                      "S001",
+                      file,
+                      {},
+                      fmt::format("expected JSON, found a syntax error: {}", e.what())});
     return std::nullopt;
   }
   size_t before = diags->size();
@@ -276,13 +299,15 @@ std::optional<Scene> ParseScene(const std::string& text, const std::string& file
   }
   if (j.contains("lights")) {
     if (!j["lights"].is_array()) {
-      r.Error("S004", "lights", fmt::format("expected an array of lights, found {}", Reader::Show(j["lights"])));
+      r.Error("S004", "lights",
+              fmt::format("expected an array of lights, found {}", Reader::Show(j["lights"])));
     } else {
       for (size_t i = 0; i < j["lights"].size(); ++i) {
         const json& l = j["lights"][i];
         std::string path = fmt::format("lights[{}]", i);
         Light light;
-        if (!r.Keys(l, path, {"direction", "position", "ambient", "diffuse", "specular", "spot"})) continue;
+        if (!r.Keys(l, path, {"direction", "position", "ambient", "diffuse", "specular", "spot"}))
+          continue;
         bool has_dir = r.Vector<3>(l, path, "direction", &light.vector.x);
         bool has_pos = r.Vector<3>(l, path, "position", &light.vector.x);
         if (has_dir == has_pos)
@@ -297,7 +322,9 @@ std::optional<Scene> ParseScene(const std::string& text, const std::string& file
           light.spot_axis = axis;
           r.Number(l["spot"], path + ".spot", "inner", &light.spot_inner_degrees, 0, 89);
           r.Number(l["spot"], path + ".spot", "outer", &light.spot_outer_degrees, 0.1, 89.9);
-          if (!has_pos) r.Error("S006", path + ".spot", "expected a point light (\"position\") for a spotlight");
+          if (!has_pos)
+            r.Error("S006", path + ".spot",
+                    "expected a point light (\"position\") for a spotlight");
           if (light.spot_inner_degrees >= light.spot_outer_degrees)
             r.Error("S005", path + ".spot", "expected inner < outer");
         }

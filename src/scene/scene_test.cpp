@@ -1,13 +1,14 @@
-#include <cmath>
+#include "scene/scene.h"
 
+#include <gtest/gtest.h>
+
+#include <cmath>
 #include <glm/geometric.hpp>
 #include <glm/gtc/matrix_transform.hpp>
-#include <gtest/gtest.h>
 
 #include "scene/geometry.h"
 #include "scene/maps.h"
 #include "scene/raster.h"
-#include "scene/scene.h"
 
 namespace ps1x::scene {
 namespace {
@@ -53,27 +54,30 @@ TEST_P(ParseSceneErrors, ReportsCodeAndKeyPath) {
 INSTANTIATE_TEST_SUITE_P(
     Cases, ParseSceneErrors,
     ::testing::Values(
-        BadCase{"{", "S001", "expected JSON"},
-        BadCase{"[]", "S002", "expected an object"},
+        BadCase{"{", "S001", "expected JSON"}, BadCase{"[]", "S002", "expected an object"},
         BadCase{R"({"sise": [1,1], "lights":[{"direction":[0,0,1]}], "objects":[{"material":{}}]})",
                 "S003", "sise: unknown key"},
         BadCase{R"({"lights":[{"direction":[0,0,1]}], "objects":[{"material":{"m": 3}}]})", "S005",
                 "objects[0].material.m: expected a power of two"},
-        BadCase{R"({"lights":[{"direction":[0,0,1]}], "objects":[{"material":{"normal_map":{"procedural":"wavy"}}}]})",
-                "S005", "objects[0].material.normal_map.procedural: expected one of"},
+        BadCase{
+            R"({"lights":[{"direction":[0,0,1]}], "objects":[{"material":{"normal_map":{"procedural":"wavy"}}}]})",
+            "S005", "objects[0].material.normal_map.procedural: expected one of"},
         BadCase{R"({"lights":[{"direction":[0,0]}], "objects":[{"material":{}}]})", "S004",
                 "lights[0].direction: expected an array of 3 numbers"},
-        BadCase{R"({"lights":[{"direction":[0,0,1], "position":[1,1,1]}], "objects":[{"material":{}}]})",
-                "S006", "lights[0]: expected exactly one of"},
-        BadCase{R"({"lights":[{"direction":[0,0,1]}], "objects":[]})", "S007", "objects: expected a non-empty"},
-        BadCase{R"({"lights":[{"direction":[0,0,1]}], "objects":[{"type":"cube","material":{}}]})", "S005",
-                "objects[0].type: expected one of"},
-        BadCase{R"({"size":[0, 5], "lights":[{"direction":[0,0,1]}], "objects":[{"material":{}}]})", "S005",
-                "size[0]: expected a number in [1, 8192]"},
-        BadCase{R"({"lights":[{"direction":[0,0,1]}], "objects":[{"material":{"constants":{"c9":[0,0,0,0]}}}]})",
-                "S003", "objects[0].material.constants.c9"},
-        BadCase{R"({"lights":[{"direction":[0,0,1]}], "objects":[{"radius": -1, "material":{}}]})", "S005",
-                "objects[0].radius"}));
+        BadCase{
+            R"({"lights":[{"direction":[0,0,1], "position":[1,1,1]}], "objects":[{"material":{}}]})",
+            "S006", "lights[0]: expected exactly one of"},
+        BadCase{R"({"lights":[{"direction":[0,0,1]}], "objects":[]})", "S007",
+                "objects: expected a non-empty"},
+        BadCase{R"({"lights":[{"direction":[0,0,1]}], "objects":[{"type":"cube","material":{}}]})",
+                "S005", "objects[0].type: expected one of"},
+        BadCase{R"({"size":[0, 5], "lights":[{"direction":[0,0,1]}], "objects":[{"material":{}}]})",
+                "S005", "size[0]: expected a number in [1, 8192]"},
+        BadCase{
+            R"({"lights":[{"direction":[0,0,1]}], "objects":[{"material":{"constants":{"c9":[0,0,0,0]}}}]})",
+            "S003", "objects[0].material.constants.c9"},
+        BadCase{R"({"lights":[{"direction":[0,0,1]}], "objects":[{"radius": -1, "material":{}}]})",
+                "S005", "objects[0].radius"}));
 
 TEST(Tessellate, SphereFramesAreOrthonormalAndOnTheSurface) {
   Object o;
@@ -117,7 +121,9 @@ TEST(Rasterize, TwoTrianglesSharingAnEdgeCoverEveryPixelExactlyOnce) {
   // A full-screen quad (NDC corners), split along its diagonal: with the top-left rule each
   // pixel centre belongs to exactly one of the two triangles.
   Mesh quad;
-  auto vert = [](float x, float y) { return Vertex{{x, y, 0}, {0, 0, 1}, {1, 0, 0}, {0, -1, 0}, {0, 0}}; };
+  auto vert = [](float x, float y) {
+    return Vertex{{x, y, 0}, {0, 0, 1}, {1, 0, 0}, {0, -1, 0}, {0, 0}};
+  };
   quad.vertices = {vert(-1, 1), vert(-1, -1), vert(1, 1), vert(1, -1)};
   std::vector<VertexInputs> in(4, VertexInputs{glm::vec4(1), glm::vec4(1), glm::vec4(1)});
   const int w = 7, h = 5;  // odd sizes put pixel centres exactly on the diagonal for some rows
@@ -133,15 +139,20 @@ TEST(Rasterize, TwoTrianglesSharingAnEdgeCoverEveryPixelExactlyOnce) {
 
 TEST(Rasterize, BackFacesAreCulledAndAttributesInterpolateLinearlyOnAScreenAlignedQuad) {
   Mesh quad;
-  auto vert = [](float x, float y) { return Vertex{{x, y, 0}, {0, 0, 1}, {1, 0, 0}, {0, -1, 0}, {0, 0}}; };
+  auto vert = [](float x, float y) {
+    return Vertex{{x, y, 0}, {0, 0, 1}, {1, 0, 0}, {0, -1, 0}, {0, 0}};
+  };
   quad.vertices = {vert(-1, 1), vert(-1, -1), vert(1, 1), vert(1, -1)};
   quad.indices = {0, 1, 2, 2, 1, 3};
   // u runs 0 at the left edge to 1 at the right edge.
-  std::vector<VertexInputs> in = {{{0, 0, 0, 1}, {}, {}}, {{0, 0, 0, 1}, {}, {}},
-                                  {{1, 0, 0, 1}, {}, {}}, {{1, 0, 0, 1}, {}, {}}};
+  std::vector<VertexInputs> in = {{{0, 0, 0, 1}, {}, {}},
+                                  {{0, 0, 0, 1}, {}, {}},
+                                  {{1, 0, 0, 1}, {}, {}},
+                                  {{1, 0, 0, 1}, {}, {}}};
   Framebuffer fb = MakeFramebuffer(8, 4);
   Rasterize(quad, in, glm::mat4(1.0f), 0, &fb);
-  for (int x = 0; x < 8; ++x) EXPECT_NEAR(fb.color0[static_cast<size_t>(x)].x, (x + 0.5f) / 8.0f, 1e-6f);
+  for (int x = 0; x < 8; ++x)
+    EXPECT_NEAR(fb.color0[static_cast<size_t>(x)].x, (x + 0.5f) / 8.0f, 1e-6f);
   Mesh back = quad;
   back.indices = {0, 2, 1};  // clockwise: culled
   Framebuffer fb2 = MakeFramebuffer(8, 4);

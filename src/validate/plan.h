@@ -20,15 +20,15 @@ struct RegisterUse {
 };
 
 struct Stage {
-  int index = 0;                    // position among all stages, from 0
-  std::vector<int> instructions;    // indices into Program::instructions (1, or 2 for a pair)
-  bool texture = false;             // a texture-addressing stage
-  int phase = 2;                    // ps.1.4: 1 before `phase`, 2 after; 1.1-1.3: always 2
+  int index = 0;                  // position among all stages, from 0
+  std::vector<int> instructions;  // indices into Program::instructions (1, or 2 for a pair)
+  bool texture = false;           // a texture-addressing stage
+  int phase = 2;                  // ps.1.4: 1 before `phase`, 2 after; 1.1-1.3: always 2
   // texm3x2pad/texm3x3pad write their dot product to t(m) (all channels); the final matrix
   // row reads the pads' registers back, so liveness keeps the pads with it.
   std::vector<RegisterUse> reads;   // registers (and channels) read, merged per register
   std::vector<RegisterUse> writes;  // registers (and channels) written
-  bool live = true;  // false: nothing it writes is ever used
+  bool live = true;                 // false: nothing it writes is ever used
 };
 
 struct Plan {

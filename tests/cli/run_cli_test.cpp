@@ -323,8 +323,8 @@ TEST_F(RunCli, GlEngines_SameBytesAsTheHandDerivation) {
   std::string shader = Shader("mov.psh", "ps.1.1\nmov r0, c0\n");
   for (const char* engine : {"multipass", "fused"}) {
     std::string png = Path(std::string(engine) + ".png");
-    Result r = Run({shader, "--engine", engine, "--const", "c0=0.5,0.25,1,0", "--size", "5x3",
-                    "-o", png});
+    Result r =
+        Run({shader, "--engine", engine, "--const", "c0=0.5,0.25,1,0", "--size", "5x3", "-o", png});
     ASSERT_EQ(r.rc, 0) << engine << ": " << r.err;
     auto px = Bytes(png);
     ASSERT_EQ(px.size(), 15u);
