@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <glm/common.hpp>
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.h"
@@ -190,7 +191,10 @@ int Run(const RenderFlags& f) {
       std::string exact_path = WithSuffix(f.output, "_exact", ".png");
       why = WriteImage(exact_path, ToImage(exact, w, h), PixelType::kUint8);
       std::string reason;
-      auto diff = MakeDiffImages(ToImage(exact, w, h), ToImage(render->image, w, h), &reason);
+      // Against what the 8-bit target shows: r200's registers reach 8, the target clamps at 1.
+      std::vector<glm::vec4> shown = render->image;
+      for (auto& p : shown) p = glm::clamp(p, 0.0f, 1.0f);
+      auto diff = MakeDiffImages(ToImage(exact, w, h), ToImage(shown, w, h), &reason);
       std::string heat = WithSuffix(f.output, "_error", ".png");
       std::string absd = WithSuffix(f.output, "_absdiff", ".png");
       if (why.empty() && diff) why = WriteDiffImages(*diff, absd, heat);
