@@ -1,0 +1,76 @@
+#include <gtest/gtest.h>
+
+#include "engine/engine.h"
+#include "scene/render.h"
+#include "scene/scene.h"
+
+namespace ps1x::scene {
+namespace {
+
+// Two small objects (a generated per-pixel-exponent Phong sphere on nv2x and one on r200 with
+// a wrinkled normal map) over a background: every engine consumes the same rasterized inputs,
+// so the composed images must be identical to the bit, and the pixels no object owns must hold
+// the background.
+const char* kScene = R"({
+  "size": [41, 27],
+  "background": [0.25, 0.5, 0.75, 1],
+  "camera": {"eye": [0, 0, 6], "target": [0, 0, 0], "fov": 40},
+  "lights": [{"direction": [0.4, 0.5, 1], "ambient": [0.2, 0.2, 0.2]}],
+  "objects": [
+    {"type": "sphere", "center": [-1.1, 0, 0], "radius": 1, "segments": 16, "rings": 8,
+     "material": {"m": 8, "exponent_map": {"procedural": "faceted", "facets": 3, "n_min": 16,
+                  "n_max": 100, "size": 16}}},
+    {"type": "sphere", "center": [1.1, 0, 0], "radius": 1, "segments": 16, "rings": 8,
+     "profile": "r200",
+     "material": {"m": 8, "n": 48, "normal_map": {"procedural": "wrinkled", "size": 16},
+                  "specular_map": {"procedural": "spotted", "size": 16}}}
+  ]
+})";
+
+TEST(RenderScene, ReferenceMultipassAndFusedAreBitIdenticalOnASmallScene) {
+  Diagnostics d;
+  auto scene = ParseScene(kScene, "small.json", &d);
+  ASSERT_TRUE(scene) << (d.empty() ? "" : FormatDiagnostic(d[0]));
+  engine::Session session(engine::BackendKind::kOsMesa);
+  std::vector<std::vector<glm::vec4>> images;
+  for (auto kind : {engine::EngineKind::kReference, engine::EngineKind::kMultipass,
+                    engine::EngineKind::kFused}) {
+    RenderOptions options;
+    options.engine = kind;
+    Diagnostics rd;
+    auto r = RenderScene(*scene, options, session, &rd);
+    ASSERT_TRUE(r) << engine::EngineName(kind) << ": "
+                   << (rd.empty() ? "" : FormatDiagnostic(rd.back()));
+    ASSERT_EQ(r->jobs.jobs.size(), 2u);
+    images.push_back(r->image);
+    int64_t background = 0;
+    for (size_t p = 0; p < r->image.size(); ++p)
+      if (r->jobs.owner[p] < 0) {
+        EXPECT_EQ(r->image[p], glm::vec4(0.25f, 0.5f, 0.75f, 1.0f));
+        ++background;
+      }
+    EXPECT_GT(background, 0);
+  }
+  for (size_t e = 1; e < images.size(); ++e)
+    for (size_t p = 0; p < images[0].size(); ++p)
+      ASSERT_EQ(images[e][p], images[0][p]) << "engine " << e << " pixel " << p;
+}
+
+TEST(RenderScene, ObjectOutsideTheViewRunsNothing) {
+  Diagnostics d;
+  auto scene = ParseScene(R"({"size": [16, 16], "lights": [{"direction": [0, 0, 1]}],
+    "objects": [{"type": "sphere", "center": [0, 0, 0], "material": {"n": 16}},
+                {"type": "sphere", "center": [40, 0, 0], "material": {"n": 16}}]})",
+                          "two.json", &d);
+  ASSERT_TRUE(scene);
+  engine::Session session(engine::BackendKind::kOsMesa);
+  RenderOptions options;
+  options.engine = engine::EngineKind::kReference;
+  auto r = RenderScene(*scene, options, session, &d);
+  ASSERT_TRUE(r);
+  ASSERT_EQ(r->jobs.jobs.size(), 1u);
+  EXPECT_EQ(r->jobs.skipped, std::vector<int>{1});
+}
+
+}  // namespace
+}  // namespace ps1x::scene
