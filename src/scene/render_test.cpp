@@ -1,7 +1,8 @@
+#include "scene/render.h"
+
 #include <gtest/gtest.h>
 
 #include "engine/engine.h"
-#include "scene/render.h"
 #include "scene/scene.h"
 
 namespace ps1x::scene {
