@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <string_view>
 
+#include "common/parse_number.h"
 #include "image/image_io.h"
 #include "image/procedural.h"
 
@@ -48,30 +49,6 @@ constexpr const char* kOutputExtensions[] = {".png", ".tif", ".tiff", ".exr"};
 
 std::string Found(std::string_view flag, std::string_view expected, std::string_view found) {
   return fmt::format("{}: expected {}, found '{}'", flag, expected, found);
-}
-
-bool ParseNumber(std::string_view text, float* out) {
-  std::string s(text);
-  if (s.empty() || s.find_first_of(" \t\n") != std::string::npos) return false;
-  errno = 0;
-  char* end = nullptr;
-  double v = std::strtod(s.c_str(), &end);
-  if (end != s.c_str() + s.size() || errno == ERANGE || !std::isfinite(v)) return false;
-  if (std::fabs(v) > 3.0e38) return false;  // beyond float
-  *out = static_cast<float>(v);
-  return true;
-}
-
-bool ParseInt(std::string_view text, int lo, int hi, int* out) {
-  if (text.empty() || text.size() > 9) return false;
-  int v = 0;
-  for (char c : text) {
-    if (c < '0' || c > '9') return false;
-    v = v * 10 + (c - '0');
-  }
-  if (v < lo || v > hi) return false;
-  *out = v;
-  return true;
 }
 
 std::vector<std::string_view> Split(std::string_view s, char sep) {

@@ -6,6 +6,8 @@
 #include <cstdlib>
 #include <vector>
 
+#include "common/parse_number.h"
+
 namespace ps1x {
 namespace {
 
@@ -44,30 +46,6 @@ Texture MakeTexture(int width, int height, TexelFormat format, std::string label
   t.texels.assign(static_cast<size_t>(width) * static_cast<size_t>(height) * 4, 0);
   t.label = std::move(label);
   return t;
-}
-
-// Parses one finite number that fills the whole of `text`.
-bool ParseNumber(std::string_view text, float* out) {
-  std::string s(text);
-  if (s.empty() || s.find_first_of(" \t") != std::string::npos) return false;
-  errno = 0;
-  char* end = nullptr;
-  double v = std::strtod(s.c_str(), &end);
-  if (end != s.c_str() + s.size() || errno == ERANGE || !std::isfinite(v)) return false;
-  *out = static_cast<float>(v);
-  return true;
-}
-
-bool ParseInt(std::string_view text, int lo, int hi, int* out) {
-  if (text.empty() || text.size() > 9) return false;
-  int v = 0;
-  for (char c : text) {
-    if (c < '0' || c > '9') return false;
-    v = v * 10 + (c - '0');
-  }
-  if (v < lo || v > hi) return false;
-  *out = v;
-  return true;
 }
 
 constexpr std::string_view kSolidPrefix = "solid:";
