@@ -29,6 +29,12 @@ struct Case {
   std::array<V, 3> s{};
 };
 
+// docs/arithmetic.md "Float profile": a denormal result becomes a zero of its sign (the D3D10+
+// rule; llvmpipe runs with FTZ/DAZ).
+float Flush(float x) {
+  return std::fabs(x) < std::ldexp(1.0f, -126) ? (std::signbit(x) ? -0.0f : 0.0f) : x;
+}
+
 float Modify(float x, int bits) {
   if (bits & kInvert) x = 1.0f - x;
   if (bits & kBias) x = x - 0.5f;
@@ -47,28 +53,34 @@ V Evaluate(const Case& c, V* saturated) {
   V d{};
   for (int j = 0; j < 4; ++j) {
     const float a = s[0][j], b = s[1][j], e = s[2][j];
+    // Each product and sum is one rounded float operation, flushed.
+    auto mul = [](float x, float y) { return Flush(x * y); };
+    auto add = [](float x, float y) { return Flush(x + y); };
+    auto dot = [&](int n) {
+      float sum = mul(s[0][0], s[1][0]);
+      for (int k = 1; k < n; ++k) sum = add(sum, mul(s[0][k], s[1][k]));
+      return sum;
+    };
     switch (c.op) {
       case kMov: d[j] = a; break;
-      case kAdd: d[j] = a + b; break;
-      case kSub: d[j] = a - b; break;
-      case kMul: d[j] = a * b; break;
-      case kMad: d[j] = a * b + e; break;
-      case kLrp: d[j] = a * b + (1.0f - a) * e; break;
-      case kDp3: d[j] = s[0][0] * s[1][0] + s[0][1] * s[1][1] + s[0][2] * s[1][2]; break;
-      case kDp4:
-        d[j] = s[0][0] * s[1][0] + s[0][1] * s[1][1] + s[0][2] * s[1][2] + s[0][3] * s[1][3];
-        break;
+      case kAdd: d[j] = add(a, b); break;
+      case kSub: d[j] = Flush(a - b); break;
+      case kMul: d[j] = mul(a, b); break;
+      case kMad: d[j] = add(mul(a, b), e); break;
+      case kLrp: d[j] = add(mul(a, b), mul(Flush(1.0f - a), e)); break;
+      case kDp3: d[j] = dot(3); break;
+      case kDp4: d[j] = dot(4); break;
       case kCnd: d[j] = a > 0.5f ? b : e; break;
       case kCmp: d[j] = a >= 0.0f ? b : e; break;
       case kBem:
-        d[j] = j == 0   ? s[0][0] + m[0] * s[1][0] + m[2] * s[1][1]
-               : j == 1 ? s[0][1] + m[1] * s[1][0] + m[3] * s[1][1]
+        d[j] = j == 0   ? add(add(s[0][0], mul(m[0], s[1][0])), mul(m[2], s[1][1]))
+               : j == 1 ? add(add(s[0][1], mul(m[1], s[1][0])), mul(m[3], s[1][1]))
                         : s[0][j];
         break;
       case kOpCount: break;
     }
     const int shift = c.shift <= 3 ? c.shift : 3 - c.shift;  // d2..d8 as -1..-3
-    float v = std::ldexp(d[j], shift);
+    float v = Flush(std::ldexp(d[j], shift));
     (*saturated)[j] = 0;
     if (c.sat) {
       // As src/reference/fixed_point.cpp FinishFloat: std::clamp keeps -0.0 (fmax would not).
@@ -98,6 +110,24 @@ TEST(FloatProfile, Helpers_MatchLeftToRightFloat_NoFusedMultiplyAdd) {
     c.op = op;
     c.s = {V{a, a, a, a}, V{a, a, a, a}, V{-1.0f, -1.0f, -1.0f, -1.0f}};
     if (op == kLrp) c.s[2] = V{0.0f, 0.0f, 0.0f, 0.0f};
+    cases.push_back(c);
+  }
+  // Underflow: products below 2^-126 are flushed to a zero of their sign, also inside mad and
+  // dp3 (1.5 2^-126 + 2^-128 would be 1.75 2^-126 with gradual underflow), and d8 of 2^-126.
+  const float t = std::ldexp(1.0f, -64), tiny = std::ldexp(1.5f, -126);
+  ASSERT_NE(t * t + tiny, tiny) << "the case must tell flushed from gradual underflow";
+  for (Op op : {kMul, kMad, kDp3, kDp4, kLrp}) {
+    Case c;
+    c.op = op;
+    c.s = {V{t, -t, t, tiny}, V{t, t, -t, 1.0f}, V{tiny, -tiny, 0.0f, tiny}};
+    cases.push_back(c);
+  }
+  {
+    Case c;
+    c.op = kMul;
+    c.shift = 6;  // _d8
+    const float u = std::ldexp(1.0f, -63);
+    c.s = {V{u, -u, u, 1.0f}, V{u, u, 1.0f, 1.0f}, V{}};
     cases.push_back(c);
   }
   std::mt19937 rng(99);

@@ -25,6 +25,28 @@ bool NonNegative(float v) {
   return v >= 0.0f;
 }
 
+// The arithmetic steps. Exact values are exact; a float step is one rounded 32-bit operation
+// whose denormal result is flushed to a zero of its sign (FlushDenormal, docs/arithmetic.md
+// "Float profile"), so a * b + c is two steps, never a fused multiply-add.
+Exact Add(Exact a, Exact b) {
+  return a + b;
+}
+Exact Sub(Exact a, Exact b) {
+  return a - b;
+}
+Exact Mul(Exact a, Exact b) {
+  return a * b;
+}
+float Add(float a, float b) {
+  return FlushDenormal(a + b);
+}
+float Sub(float a, float b) {
+  return FlushDenormal(a - b);
+}
+float Mul(float a, float b) {
+  return FlushDenormal(a * b);
+}
+
 template <class V>
 std::array<V, 4> Splat(V v) {
   return {v, v, v, v};
@@ -32,8 +54,8 @@ std::array<V, 4> Splat(V v) {
 
 template <class V>
 V Dot(const std::array<V, 4>& a, const std::array<V, 4>& b, int n) {
-  V sum = a[0] * b[0];
-  for (int c = 1; c < n; ++c) sum = sum + a[c] * b[c];
+  V sum = Mul(a[0], b[0]);
+  for (int c = 1; c < n; ++c) sum = Add(sum, Mul(a[c], b[c]));
   return sum;
 }
 }  // namespace
@@ -46,19 +68,19 @@ std::array<V, 4> EvalArith(Opcode op, const ArithArgs<V>& args) {
   std::array<V, 4> d{};
   switch (op) {
     case Opcode::kAdd:  // d = s0 + s1
-      for (int c = 0; c < 4; ++c) d[c] = s0[c] + s1[c];
+      for (int c = 0; c < 4; ++c) d[c] = Add(s0[c], s1[c]);
       return d;
     case Opcode::kSub:  // d = s0 - s1
-      for (int c = 0; c < 4; ++c) d[c] = s0[c] - s1[c];
+      for (int c = 0; c < 4; ++c) d[c] = Sub(s0[c], s1[c]);
       return d;
     case Opcode::kMul:  // d = s0 s1
-      for (int c = 0; c < 4; ++c) d[c] = s0[c] * s1[c];
+      for (int c = 0; c < 4; ++c) d[c] = Mul(s0[c], s1[c]);
       return d;
     case Opcode::kMad:  // d = s0 s1 + s2
-      for (int c = 0; c < 4; ++c) d[c] = s0[c] * s1[c] + s2[c];
+      for (int c = 0; c < 4; ++c) d[c] = Add(Mul(s0[c], s1[c]), s2[c]);
       return d;
     case Opcode::kLrp:  // d = s0 s1 + (1 - s0) s2, exactly as the docs write it (no clamp of s0)
-      for (int c = 0; c < 4; ++c) d[c] = s0[c] * s1[c] + (One(s0[c]) - s0[c]) * s2[c];
+      for (int c = 0; c < 4; ++c) d[c] = Add(Mul(s0[c], s1[c]), Mul(Sub(One(s0[c]), s0[c]), s2[c]));
       return d;
     case Opcode::kMov:  // d = s0
       return s0;
@@ -77,8 +99,8 @@ std::array<V, 4> EvalArith(Opcode op, const ArithArgs<V>& args) {
       return Splat(Dot(s0, s1, 4));
     case Opcode::kBem: {  // d.r = s0.r + M00 s1.r + M10 s1.g; d.g = s0.g + M01 s1.r + M11 s1.g
       const auto& m = args.bump;
-      d[0] = s0[0] + m[0] * s1[0] + m[2] * s1[1];
-      d[1] = s0[1] + m[1] * s1[0] + m[3] * s1[1];
+      d[0] = Add(Add(s0[0], Mul(m[0], s1[0])), Mul(m[2], s1[1]));
+      d[1] = Add(Add(s0[1], Mul(m[1], s1[0])), Mul(m[3], s1[1]));
       d[2] = s0[2];  // not written: bem's mask must be .rg
       d[3] = s0[3];
       return d;

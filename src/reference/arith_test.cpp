@@ -2,6 +2,8 @@
 // r0 out). Expected grid integers are derived by hand in each row.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "reference/interpreter.h"
 #include "reference/test_programs.h"
 
@@ -351,6 +353,32 @@ TEST(ArithOps, FloatProfileIsPlainFloat) {
   EXPECT_EQ(static_cast<float>(r0[0]), (0.3f * 0.7f + 0.1f) * 2.0f);
   // and no range clamp: the result is above 1
   EXPECT_GT(r0[0], 0.6);
+}
+
+TEST(ArithOps, FloatProfileFlushesDenormalsToSignedZero) {
+  // docs/arithmetic.md "Float profile": every step's denormal result becomes a zero of its sign
+  // (D3D10+ float rules; llvmpipe's FTZ/DAZ). 2^-64 2^-64 = 2^-128 is denormal; 2^-63 2^-63 =
+  // 2^-126 is the smallest normal float and stays.
+  const float t = std::ldexp(1.0f, -64), u = std::ldexp(1.0f, -63), tiny = std::ldexp(1.5f, -126);
+  ShaderInputs in = Frame(1, 1);
+  SetConst(&in, 0, t, -t, u, 1e-40f);  // the last is a denormal constant: flushed on load
+  SetConst(&in, 1, t, t, u, 1.0f);
+  SetConst(&in, 2, tiny, tiny, tiny, tiny);
+  Program mul = MakeProgram(14, {Ins(Opcode::kMul, DR(0), {C(0), C(1)})});
+  auto r0 = RunPixel(mul, Prof("float"), in);
+  EXPECT_EQ(r0[0], 0.0);
+  EXPECT_TRUE(std::signbit(r0[1])) << "-2^-128 flushes to -0";
+  EXPECT_EQ(r0[1], 0.0);
+  EXPECT_EQ(r0[2], std::ldexp(1.0, -126));
+  EXPECT_EQ(r0[3], 0.0);
+  // mad: the product is flushed before the sum (gradual underflow would give 1.75 2^-126).
+  Program mad = MakeProgram(14, {Ins(Opcode::kMad, DR(0), {C(0), C(1), C(2)})});
+  r0 = RunPixel(mad, Prof("float"), in);
+  EXPECT_EQ(r0[0], static_cast<double>(tiny));
+  // _d8 of 2^-126 is 2^-129, denormal: flushed after the shift.
+  Program d8 = MakeProgram(14, {Ins(Opcode::kMul, DR(0), {C(0), C(1)}, {-3})});
+  r0 = RunPixel(d8, Prof("float"), in);
+  EXPECT_EQ(r0[2], 0.0);
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace ps1x::ref {
 
@@ -87,7 +88,7 @@ int64_t ClampToRange(int64_t count, const Profile& profile, bool* clipped) {
 double ConstantValue(float c, const Profile& profile) {
   // ps1x-reference.md 2.1: real hardware clamps constants (def included) to [-1,1] on 1.x.
   double clamped = profile.clamp_constants ? std::clamp(static_cast<double>(c), -1.0, 1.0) : c;
-  if (profile.IsFloat()) return static_cast<float>(clamped);
+  if (profile.IsFloat()) return FlushDenormal(static_cast<float>(clamped));
   return static_cast<double>(ClampToRange(RealToCount(clamped, profile), profile, nullptr));
 }
 
@@ -136,6 +137,10 @@ int64_t ApplySourceModifiers(int64_t h, uint8_t mods, const Profile& profile) {
   return h;
 }
 
+float FlushDenormal(float x) {
+  return std::fabs(x) < std::numeric_limits<float>::min() ? std::copysign(0.0f, x) : x;
+}
+
 float ApplySourceModifiersFloat(float x, uint8_t mods) {
   if (mods & kModInvert) x = 1.0f - x;
   if (mods & kModBias) x = x - 0.5f;
@@ -175,7 +180,7 @@ Finished FinishExact(Exact v, int shift, bool sat, const Profile& profile) {
 
 Finished FinishFloat(float v, int shift, bool sat) {
   Finished f;
-  float shifted = std::ldexp(v, shift);
+  float shifted = FlushDenormal(std::ldexp(v, shift));
   f.exact = shifted;
   if (sat) {
     float s = std::clamp(shifted, 0.0f, 1.0f);

@@ -66,7 +66,12 @@ int SelectedComponent(Selector selector, int c);
 // Source modifiers in half-steps, in spec order: NV unsigned-mapping clamp (profile), invert,
 // bias, bx2, x2, negate last. `_dz`/`_dw` are not arithmetic modifiers and are ignored here.
 int64_t ApplySourceModifiers(int64_t h, uint8_t mods, const Profile& profile);
+// Float profile: a denormal becomes a zero of the same sign, as the D3D10+ float rules, GPU
+// shader cores and llvmpipe (FTZ/DAZ) do; docs/arithmetic.md "Float profile".
+float FlushDenormal(float x);
 // The same on real values for the float profile (6.3 as written; NV clamps not applied).
+// Operands are never denormal and the modifiers (1 - x, x - 0.5, powers of two) cannot make
+// one from a normal float, so no flush is needed here.
 float ApplySourceModifiersFloat(float x, uint8_t mods);
 // A register value (count or real) after the modifiers, as the operand of an operation.
 Exact ModifiedExact(double count, uint8_t mods, const Profile& profile);
