@@ -60,3 +60,41 @@ ps_wide ps_op_bem(ivec4 h0, ivec4 h1, ivec4 m) {
                              ps_wide_mul(h1.gggg, 2 * ivec4(m.z, m.w, 0, 0)));
   return ps_wide_add(ps_wide_from_half(h0), rows);
 }
+
+// The same operations on one 32-bit int per component: N itself, not split into limbs. The
+// emitter calls these (ps_nop_*) only where its bound on |N| and on the rounding numerator
+// stays below 2^31 for every value the profile's registers can hold
+// (codegen/instruction_emitter.cpp NarrowBound); elsewhere the ps_wide forms above.
+// bem has no narrow form: its matrix is not clamped, so |N| has no bound.
+ivec4 ps_nop_mov(ivec4 h0) {
+  return h0 * ps_W;
+}
+ivec4 ps_nop_add(ivec4 h0, ivec4 h1) {
+  return (h0 + h1) * ps_W;
+}
+ivec4 ps_nop_sub(ivec4 h0, ivec4 h1) {
+  return (h0 - h1) * ps_W;
+}
+ivec4 ps_nop_mul(ivec4 h0, ivec4 h1) {
+  return h0 * h1;
+}
+ivec4 ps_nop_mad(ivec4 h0, ivec4 h1, ivec4 h2) {
+  return h0 * h1 + h2 * ps_W;
+}
+ivec4 ps_nop_lrp(ivec4 h0, ivec4 h1, ivec4 h2) {
+  return h0 * h1 + (ps_W - h0) * h2;
+}
+ivec4 ps_nop_dp3(ivec4 h0, ivec4 h1) {
+  ivec4 p = h0 * h1;
+  return ivec4(p.x + p.y + p.z);
+}
+ivec4 ps_nop_dp4(ivec4 h0, ivec4 h1) {
+  ivec4 p = h0 * h1;
+  return ivec4(p.x + p.y + p.z + p.w);
+}
+ivec4 ps_nop_cnd(ivec4 h0, ivec4 h1, ivec4 h2) {
+  return ps_select(greaterThan(h0, ivec4(PS_D)), h1, h2) * ps_W;
+}
+ivec4 ps_nop_cmp(ivec4 h0, ivec4 h1, ivec4 h2) {
+  return ps_select(greaterThanEqual(h0, ivec4(0)), h1, h2) * ps_W;
+}

@@ -22,3 +22,12 @@ ivec4 ps_round(ps_wide n, int up, int down) {
   return ps_floor_div(n.a * ps_W + n.b, 2 * down);
 #endif
 }
+
+// ps_round's formula on a narrow N (ops.glsl ps_nop_*): one floor division.
+ivec4 ps_nround(ivec4 n, int up, int down) {
+#if PS_NEAREST
+  return ps_floor_div(2 * up * n + 2 * down * ps_W, 4 * down * ps_W);
+#else
+  return ps_floor_div(up * n, 2 * down * ps_W);
+#endif
+}

@@ -29,6 +29,9 @@ void main() {
   int shift = ctl.w - 7 * (ctl.w / 7);
   bool sat = ps_test_bit(ctl.w / 7, 1);
   int op = ctl.w / 14;
+  // ops 12.. are ops 0.. through the narrow forms (ps_nop_*, ps_nround); bem has none.
+  bool narrow = op >= 12;
+  if (narrow) op -= 12;
   int up = shift == 1 ? 2 : shift == 2 ? 4 : shift == 3 ? 8 : 1;
   int down = shift == 4 ? 2 : shift == 5 ? 4 : shift == 6 ? 8 : 1;
 
@@ -49,7 +52,18 @@ void main() {
   if (op == 9) n = ps_op_cmp(h0, h1, h2);
   if (op == 10) n = ps_op_bem(h0, h1, k2);  // k2 holds the matrix counts, unmodified
 
-  ivec4 k = op == 11 ? h0 : ps_round(n, up, down);
+  ivec4 nn = ps_nop_mov(h0);
+  if (op == 1) nn = ps_nop_add(h0, h1);
+  if (op == 2) nn = ps_nop_sub(h0, h1);
+  if (op == 3) nn = ps_nop_mul(h0, h1);
+  if (op == 4) nn = ps_nop_mad(h0, h1, h2);
+  if (op == 5) nn = ps_nop_lrp(h0, h1, h2);
+  if (op == 6) nn = ps_nop_dp3(h0, h1);
+  if (op == 7) nn = ps_nop_dp4(h0, h1);
+  if (op == 8) nn = ps_nop_cnd(h0, h1, h2);
+  if (op == 9) nn = ps_nop_cmp(h0, h1, h2);
+
+  ivec4 k = op == 11 ? h0 : (narrow && op < 10 ? ps_nround(nn, up, down) : ps_round(n, up, down));
   ivec4 saturated;
   ivec4 clipped;
   ivec4 result = ps_clamp_range(ps_saturate(k, sat, saturated), clipped);

@@ -13,6 +13,7 @@
 
 #include "asm/parser.h"
 #include "codegen/fused_emitter.h"
+#include "codegen/instruction_emitter.h"
 #include "codegen/names.h"
 #include "gl/gl_test_util.h"
 #include "reference/fixed_point.h"
@@ -83,13 +84,48 @@ TEST(StageEmitter, Text_MirrorsAsmNamesAndCarriesTheLine) {
   StageShader s;
   std::string why;
   ASSERT_TRUE(EmitArithmeticStage(checked->program, checked->plan.stages[0], p, &s, &why)) << why;
-  for (const char* expect :
-       {"// mul r0, v0, c0", "uniform sampler2D ps_v0;", "uniform vec4 ps_c0;", "ps_op_mul(h0, h1)",
-        "#define PS_D 255", "gl_FragData[1] = vec4(flags);"})
+  for (const char* expect : {"// mul r0, v0, c0", "uniform sampler2D ps_v0;", "uniform vec4 ps_c0;",
+                             "ps_nop_mul(h0, h1)", "ps_nround(n, 1, 1)", "#define PS_D 255",
+                             "gl_FragData[1] = vec4(flags);"})
     EXPECT_NE(s.fragment.find(expect), std::string::npos) << expect << "\n" << s.fragment;
   ASSERT_EQ(s.io.outputs.size(), 1u);
   EXPECT_EQ(RegisterName(s.io.outputs[0]), "r0");
   EXPECT_EQ(s.io.flags_output, 1);
+}
+
+// NarrowBound by hand (instruction_emitter.h): W = 2D; a source holds |h| <= 2 max|range| half-
+// steps before its modifiers; nearest rounding needs 2 up N + 2 down W plus one divisor 4 down W.
+TEST(StageEmitter, NarrowBound_HandDerived_Nv2xNarrowR200WideBemWide) {
+  const Profile& nv = *FindBuiltinProfile("nv2x");  // D = 255, range [-256, 255]: |h| <= 512
+  const Profile& r2 = *FindBuiltinProfile("r200");  // D = 4096, range +-32768: |h| <= 65536
+  auto one = [](const std::string& text, const Profile& p) {
+    auto checked = Check(text, p);
+    EXPECT_TRUE(checked) << text;
+    return checked ? checked->program.instructions.back() : Instruction{};
+  };
+  // mul r0, v0, c0 on nv2x: N <= 512 * 512; 2 N + 2 * 510 + 4 * 510.
+  EXPECT_EQ(NarrowBound(one("ps.1.1\nmul r0, v0, c0\n", nv), 11, nv),
+            2 * 512 * 512 + 2 * 510 + 4 * 510);
+  // dp3_x4 r0, t0_bx2, v0_bx2 (after tex t0): |h| <= 2 (512 + 255) = 1534; N <= 3 * 1534^2.
+  EXPECT_EQ(NarrowBound(one("ps.1.1\ntex t0\ndp3_x4 r0, t0_bx2, v0_bx2\n", nv), 11, nv),
+            2 * 4 * 3 * int64_t{1534} * 1534 + 2 * 510 + 4 * 510);
+  // The same mul on r200: N <= 2^32, past 2^31: limbs.
+  const Instruction wide = one("ps.1.4\nmul r0, v0, c0\n", r2);
+  EXPECT_EQ(NarrowBound(wide, 14, r2), 2 * (int64_t{1} << 32) + 2 * 8192 + 4 * 8192);
+  EXPECT_FALSE(UsesNarrowInts(wide, 14, r2));
+  // mov on r200: N <= 65536 * 8192 = 2^29; 2 * 2^29 + 6 * 8192 < 2^31, but _x2 doubles the
+  // numerator's first term to 2^31.
+  EXPECT_TRUE(UsesNarrowInts(one("ps.1.4\nmov r0, v0\n", r2), 14, r2));
+  EXPECT_FALSE(UsesNarrowInts(one("ps.1.4\nmov_x2 r0, v0\n", r2), 14, r2));
+  // bem's matrix is not clamped; the float profile has no integers.
+  auto bem = Check(
+      "ps.1.4\ntexld r1, t1\ntexcrd r0.rgb, t0\nbem r0.rg, r0, r1\nphase\ntexld r0, r0\n", r2);
+  ASSERT_TRUE(bem);
+  EXPECT_EQ(bem->program.instructions[2].op, Opcode::kBem);
+  EXPECT_EQ(NarrowBound(bem->program.instructions[2], 14, r2), -1);
+  EXPECT_EQ(NarrowBound(one("ps.1.4\nmul r0, v0, c0\n", *FindBuiltinProfile("float")), 14,
+                        *FindBuiltinProfile("float")),
+            -1);
 }
 
 // The engine part the test needs: register textures in counts, one pass per live stage.

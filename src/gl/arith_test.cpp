@@ -193,7 +193,9 @@ class Arith : public ::testing::Test {
   static void TearDownTestSuite() { s_harness.reset(); }
 
   // Renders every case as one pixel and compares all four outputs exactly.
-  Coverage RunCases(const Profile& profile, const std::vector<Case>& cases) {
+  // narrow: the operations through their one-int forms (glsl/ops.glsl ps_nop_*), which the
+  // emitter uses where its bound allows; small grids are always inside it.
+  Coverage RunCases(const Profile& profile, const std::vector<Case>& cases, bool narrow = false) {
     Coverage cov;
     GlHarness& h = *s_harness;
     EXPECT_NE(h.context, nullptr) << h.reason;
@@ -214,7 +216,8 @@ class Arith : public ::testing::Test {
         for (int j = 0; j < 4; ++j) in[s][i][j] = static_cast<float>(c.k[s][j]);
       in[3][i] = glm::vec4(static_cast<float>(c.mods[0]), static_cast<float>(c.mods[1]),
                            static_cast<float>(c.mods[2]),
-                           static_cast<float>(c.shift + 7 * (c.sat ? 1 : 0) + 14 * c.op));
+                           static_cast<float>(c.shift + 7 * (c.sat ? 1 : 0) +
+                                              14 * (c.op + (narrow && c.op < kBem ? 12 : 0))));
     }
     std::array<std::unique_ptr<FloatTexture>, 4> inputs, outputs;
     for (int i = 0; i < 4; ++i) {
@@ -406,6 +409,7 @@ TEST_F(Arith, SmallGrids_OneSource_ExhaustiveOverRangeModifiersShiftsSat) {
   for (const Profile& p : SmallGridProfiles()) {
     SCOPED_TRACE(p.name);
     const Coverage cov = RunCases(p, UnaryExhaustive(p));
+    RunCases(p, UnaryExhaustive(p), /*narrow=*/true);
     EXPECT_GT(cov.compared, 100000);
     if (p.rounding == Rounding::kNearest) {
       EXPECT_GT(cov.negative_ties, 100);
@@ -419,6 +423,7 @@ TEST_F(Arith, SmallGrids_AddSubMul_AllPairsOfTheRange) {
   for (const Profile& p : SmallGridProfiles()) {
     SCOPED_TRACE(p.name);
     const Coverage cov = RunCases(p, BinaryAllPairs(p));
+    RunCases(p, BinaryAllPairs(p), /*narrow=*/true);
     const int64_t span = p.range_max - p.range_min + 1;
     EXPECT_GE(cov.compared, 3 * span * span);
   }
@@ -428,7 +433,8 @@ TEST_F(Arith, SmallGrids_MadLrpCndCmpDotBem_EdgesAndRandom) {
   uint32_t seed = 1;
   for (const Profile& p : SmallGridProfiles()) {
     SCOPED_TRACE(p.name);
-    const Coverage cov = RunCases(p, MixedCases(p, 4000, seed++));
+    const Coverage cov = RunCases(p, MixedCases(p, 4000, seed));
+    RunCases(p, MixedCases(p, 4000, seed++), /*narrow=*/true);
     EXPECT_GT(cov.clipped, 1000);
   }
 }
