@@ -12,8 +12,19 @@ ivec4 ps_texel8(sampler2D image, vec2 size, int x, int y) {
 }
 
 // WRAP: index mod N (non-negative). CLAMP: index clamped to [0, N - 1] (GL CLAMP_TO_EDGE).
+// The modulo avoids an integer division by the (uniform, not constant) size: vector integer
+// division by a variable is scalarized on llvmpipe. Two float estimates of i / n, each followed
+// by an exact integer remainder, leave r within one n of [0, n) for |i| <= 2^30 and n <= 2^14
+// (the first estimate is off by at most |i| 2^-23 / n + 1, the second by 1); the last two
+// corrections are exact integer steps.
 int ps_wrap_index(int i, int n, bool wrap) {
-  if (wrap) return i - n * ps_floor_div(i, n);
+  if (wrap) {
+    int r = i - n * int(floor(float(i) / float(n)));
+    r -= n * int(floor(float(r) / float(n)));
+    if (r < 0) r += n;
+    if (r >= n) r -= n;
+    return r;
+  }
   return i < 0 ? 0 : (i > n - 1 ? n - 1 : i);
 }
 
@@ -168,17 +179,17 @@ vec4 ps_texel_to_register(ivec4 k, bvec4 is_signed) {
   return vec4(k) / scale;
 }
 #else
+// Both scales are divided by as constants and the result selected: a division by a value
+// chosen at run time is scalarized on llvmpipe.
 ivec4 ps_texel_to_register(ivec4 k, bvec4 is_signed) {
-  ivec4 full = ps_select(is_signed, ivec4(128), ivec4(255));
   ivec4 kd = k * PS_D;
-  ivec4 r;
-  for (int i = 0; i < 4; ++i) {
 #if PS_NEAREST
-    r[i] = ps_floor_div(2 * kd[i] + full[i], 2 * full[i]);
+  ivec4 as_signed = ps_floor_div(2 * kd + 128, 256);
+  ivec4 as_unsigned = ps_floor_div(2 * kd + 255, 510);
 #else
-    r[i] = ps_floor_div(kd[i], full[i]);
+  ivec4 as_signed = ps_floor_div(kd, 128);
+  ivec4 as_unsigned = ps_floor_div(kd, 255);
 #endif
-  }
-  return r;
+  return ps_select(is_signed, as_signed, as_unsigned);
 }
 #endif

@@ -5,6 +5,7 @@
 #include <exception>
 
 #include "cli/commands.h"
+#include "common/heap.h"
 
 namespace ps1x::cli {
 
@@ -17,6 +18,7 @@ int UsageError(const std::string& reason) {
 
 int main(int argc, char** argv) {
   using namespace ps1x::cli;
+  ps1x::KeepLargeBuffersInHeap();
   CLI::App app{
       "ps1x: DirectX 8 pixel shaders (ps.1.1-1.4) run the way 2001 hardware ran them:\n"
       "fixed-point registers, clamping at every stage, on an offscreen OpenGL stack."};

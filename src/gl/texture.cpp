@@ -49,13 +49,18 @@ bool FloatTexture::Fill(const glm::vec4& value) {
 }
 
 std::vector<glm::vec4> FloatTexture::Read() const {
-  std::vector<glm::vec4> out(static_cast<size_t>(m_width) * static_cast<size_t>(m_height));
+  std::vector<glm::vec4> out;
+  ReadInto(&out);
+  return out;
+}
+
+void FloatTexture::ReadInto(std::vector<glm::vec4>* out) const {
+  out->resize(static_cast<size_t>(m_width) * static_cast<size_t>(m_height));
   // glGetTexImage returns the stored floats; unlike glReadPixels it is never subject to
   // read colour clamping.
   m_gl->BindTexture(GL_TEXTURE_2D, m_id);
-  m_gl->GetTexImage(GL_TEXTURE_2D, 0, GL_RGBA, GL_FLOAT, out.data());
+  m_gl->GetTexImage(GL_TEXTURE_2D, 0, GL_RGBA, GL_FLOAT, out->data());
   m_gl->BindTexture(GL_TEXTURE_2D, 0);
-  return out;
 }
 
 }  // namespace ps1x::gl

@@ -30,6 +30,9 @@ class FloatTexture {
   bool Upload(const std::vector<glm::vec4>& texels);
   bool Fill(const glm::vec4& value);
   std::vector<glm::vec4> Read() const;
+  // The same into *out, reusing its storage (a caller reading every frame saves the
+  // allocation and its page faults).
+  void ReadInto(std::vector<glm::vec4>* out) const;
 
  private:
   FloatTexture(const GlContext& ctx, int width, int height)

@@ -92,14 +92,36 @@ double ConstantValue(float c, const Profile& profile) {
   return static_cast<double>(ClampToRange(RealToCount(clamped, profile), profile, nullptr));
 }
 
-double ColorValue(float v, const Profile& profile) {
-  // ps1x-reference.md 2.2: v# is saturated on input and iterated at low precision.
-  int64_t levels = (int64_t{1} << profile.color_bits) - 1;
-  double saturated = std::clamp(static_cast<double>(v), 0.0, 1.0);
-  auto q = static_cast<int64_t>(std::floor(saturated * static_cast<double>(levels) + 0.5));
+namespace {
+int64_t ColorLevels(const Profile& profile) {
+  return (int64_t{1} << profile.color_bits) - 1;
+}
+// ps1x-reference.md 2.2: v# is saturated on input and iterated at low precision.
+int64_t ColorLevel(float v, int64_t levels) {
+  double saturated = std::isnan(v) ? 0.0 : std::clamp(static_cast<double>(v), 0.0, 1.0);
+  // floor of a value >= 0.5: truncation (no libm call; ColorTable runs per pixel).
+  return static_cast<int64_t>(saturated * static_cast<double>(levels) + 0.5);
+}
+double LevelValue(int64_t q, int64_t levels, const Profile& profile) {
   if (profile.IsFloat())
     return static_cast<float>(static_cast<double>(q) / static_cast<double>(levels));
   return static_cast<double>(Round(q * profile.grid_denominator, levels, profile.rounding));
+}
+}  // namespace
+
+double ColorValue(float v, const Profile& profile) {
+  const int64_t levels = ColorLevels(profile);
+  return LevelValue(ColorLevel(v, levels), levels, profile);
+}
+
+ColorTable::ColorTable(const Profile& profile) : m_levels(ColorLevels(profile)) {
+  m_values.resize(static_cast<size_t>(m_levels) + 1);
+  for (int64_t q = 0; q <= m_levels; ++q)
+    m_values[static_cast<size_t>(q)] = LevelValue(q, m_levels, profile);
+}
+
+double ColorTable::operator()(float v) const {
+  return m_values[static_cast<size_t>(ColorLevel(v, m_levels))];
 }
 
 double TexelValue(int k, bool is_signed, const Profile& profile) {

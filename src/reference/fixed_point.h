@@ -15,6 +15,7 @@
 
 #include <array>
 #include <cstdint>
+#include <vector>
 
 #include "asm/program.h"
 #include "profile/profile.h"
@@ -57,6 +58,15 @@ double ConstantValue(float c, const Profile& profile);
 // Colour v#: saturate to [0,1] (ps1x-reference.md 2.2), quantize to color_bits
 // (q = floor(v (2^b - 1) + 0.5)), then Round(q D / (2^b - 1)) exactly.
 double ColorValue(float v, const Profile& profile);
+// ColorValue for every pixel of a frame: Round(q D / (2^b - 1)) tabled once per profile.
+class ColorTable {
+ public:
+  explicit ColorTable(const Profile& profile);
+  double operator()(float v) const;  // ColorValue(v, profile), bit for bit
+ private:
+  int64_t m_levels;
+  std::vector<double> m_values;  // per level q
+};
 // Texel channel: unsigned 8-bit k -> Round(k D / 255); signed 8-bit s -> Round(s D / 128).
 double TexelValue(int k, bool is_signed, const Profile& profile);
 

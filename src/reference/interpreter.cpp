@@ -99,6 +99,7 @@ class Interpreter {
       : m_program(program),
         m_plan(plan),
         m_profile(profile),
+        m_color(profile),
         m_inputs(inputs),
         m_options(options),
         m_version(program.version.Number()),
@@ -135,6 +136,7 @@ class Interpreter {
   const Program& m_program;
   const Plan& m_plan;
   const Profile& m_profile;
+  ref::ColorTable m_color;  // v# inputs -> register values
   const ShaderInputs& m_inputs;
   const ReferenceOptions& m_options;
   int m_version;
@@ -207,7 +209,7 @@ void Interpreter::InitPixel(int x, int y, PixelState* px) const {
   for (int i = 0; i < kMaxColors; ++i) {
     // A missing colour is D3D's missing diffuse colour, white (issue 3 run contract).
     glm::vec4 c = in.color[i].size() > idx ? in.color[i][idx] : glm::vec4(1, 1, 1, 1);
-    for (int k = 0; k < 4; ++k) px->v[i][k] = ref::ColorValue(c[k], m_profile);
+    for (int k = 0; k < 4; ++k) px->v[i][k] = m_color(c[k]);
   }
   float u = (static_cast<float>(x) + 0.5f) / static_cast<float>(m_width);
   float v = (static_cast<float>(y) + 0.5f) / static_cast<float>(m_height);

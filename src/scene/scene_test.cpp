@@ -152,7 +152,7 @@ TEST(Rasterize, BackFacesAreCulledAndAttributesInterpolateLinearlyOnAScreenAlign
   Framebuffer fb = MakeFramebuffer(8, 4);
   Rasterize(quad, in, glm::mat4(1.0f), 0, &fb);
   for (int x = 0; x < 8; ++x)
-    EXPECT_NEAR(fb.color0[static_cast<size_t>(x)].x, (x + 0.5f) / 8.0f, 1e-6f);
+    EXPECT_NEAR(fb.color0[static_cast<size_t>(x)].x, (static_cast<float>(x) + 0.5f) / 8.0f, 1e-6f);
   Mesh back = quad;
   back.indices = {0, 2, 1};  // clockwise: culled
   Framebuffer fb2 = MakeFramebuffer(8, 4);
