@@ -12,6 +12,7 @@
 #include "bench/native_pass.h"
 #include "codegen/fused_emitter.h"
 #include "codegen/stage_emitter.h"
+#include "common/heap.h"
 #include "engine/engine.h"
 #include "gl/context.h"
 #include "gl/glsl_library.h"
@@ -235,4 +236,11 @@ BENCHMARK(BM_SessionRun512)
 }  // namespace
 }  // namespace ps1x::bench
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  ps1x::KeepLargeBuffersInHeap();  // as the ps1x CLI does
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

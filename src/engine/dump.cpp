@@ -101,6 +101,12 @@ std::string WriteDump(const std::string& dir, const DumpRequest& r, json* manife
              {"text", text},
              {"registers", files},
              {"milliseconds", s.milliseconds}};
+    if (!s.glsl.empty()) {
+      const std::string name = fmt::format("stage{:02d}.frag", s.stage);
+      if (std::string why = WriteFileAtomic((fs::path(dir) / name).string(), s.glsl); !why.empty())
+        return why;
+      row["glsl"] = name;
+    }
     row.update(CountsJson(s.counts));
     stages.push_back(row);
   }
@@ -124,6 +130,11 @@ std::string WriteDump(const std::string& dir, const DumpRequest& r, json* manife
       {"final", final_r0.entry},
       {"contact_sheet", "contact_sheet.png"},
       {"totals", CountsJson(run.totals)}};
+  if (!run.fused_glsl.empty()) {
+    why = WriteFileAtomic((fs::path(dir) / "fused.frag").string(), run.fused_glsl);
+    if (!why.empty()) return why;
+    manifest["glsl"] = "fused.frag";
+  }
   manifest.update(r.extra);
   why = WriteFileAtomic((fs::path(dir) / "manifest.json").string(), manifest.dump(2) + "\n");
   if (!why.empty()) return why;

@@ -34,6 +34,16 @@ struct RunRequest {
   ReferenceOptions options;  // trace pixel (reference only), keep stage images
 };
 
+// Where a GL run's wall time went (zero for the reference). Draws are finished (glFinish)
+// before their time is taken, so `draw` is the GPU's work and `readback` only the copy.
+struct GlTimes {
+  double inputs_ms = 0;    // CPU: inputs converted to counts (colours, texture coordinates)
+  double upload_ms = 0;    // textures uploaded or cleared
+  double draw_ms = 0;      // passes drawn and finished
+  double readback_ms = 0;  // textures read back
+  double counts_ms = 0;    // CPU: flags counted, r0 / killed / depth assembled
+};
+
 struct RunOutput {
   RunResult result;
   std::optional<PixelTrace> trace;
@@ -41,6 +51,7 @@ struct RunOutput {
   double milliseconds = 0;          // wall time of the run, program compiles included
   double compile_milliseconds = 0;  // GL engines: time spent compiling programs in this run
   int programs_compiled = 0;        // GL engines: cache misses in this run
+  GlTimes gl_times;                 // GL engines: the run's wall time by kind of work
 };
 
 class Session {

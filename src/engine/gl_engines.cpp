@@ -88,32 +88,31 @@ CpuInputs ConvertInputs(const RunRequest& r) {
 }
 
 // v# as counts; a missing colour is white (issue 3 run contract).
-std::vector<glm::vec4> ColorPlane(const RunRequest& r, int index) {
+void ColorPlane(const RunRequest& r, int index, std::vector<glm::vec4>* out) {
   const PixelInputs& px = r.inputs->pixels;
   const size_t n = static_cast<size_t>(px.width) * static_cast<size_t>(px.height);
   const auto& plane = px.color[static_cast<size_t>(index)];
-  std::vector<glm::vec4> out(n);
+  const ref::ColorTable value(*r.profile);
+  out->resize(n);
   for (size_t i = 0; i < n; ++i) {
     const glm::vec4 c = plane.size() > i ? plane[i] : glm::vec4(1, 1, 1, 1);
-    for (int k = 0; k < 4; ++k) out[i][k] = static_cast<float>(ref::ColorValue(c[k], *r.profile));
+    for (int k = 0; k < 4; ++k) (*out)[i][k] = static_cast<float>(value(c[k]));
   }
-  return out;
 }
 
-// TC(k) as floats; a missing set is (u, v, 0, 1) at the pixel centre, as the reference has it.
-std::vector<glm::vec4> TexcoordPlane(const RunRequest& r, int index) {
-  const PixelInputs& px = r.inputs->pixels;
-  const auto& plane = px.texcoord[static_cast<size_t>(index)];
-  std::vector<glm::vec4> out(static_cast<size_t>(px.width) * static_cast<size_t>(px.height));
-  for (int y = 0; y < px.height; ++y)
-    for (int x = 0; x < px.width; ++x) {
-      const size_t i =
-          static_cast<size_t>(y) * static_cast<size_t>(px.width) + static_cast<size_t>(x);
-      const float u = (static_cast<float>(x) + 0.5f) / static_cast<float>(px.width);
-      const float v = (static_cast<float>(y) + 0.5f) / static_cast<float>(px.height);
-      out[i] = plane.size() > i ? plane[i] : glm::vec4(u, v, 0, 1);
-    }
-  return out;
+// TC(k) as floats; a missing set is (u, v, 0, 1) at the pixel centre, as the reference has it
+// (the same float operations, once per column and row).
+void TexcoordPlane(const std::vector<glm::vec4>& plane, int width, int height,
+                   std::vector<glm::vec4>* out) {
+  std::vector<float> us(static_cast<size_t>(width)), vs(static_cast<size_t>(height));
+  for (int x = 0; x < width; ++x)
+    us[static_cast<size_t>(x)] = (static_cast<float>(x) + 0.5f) / static_cast<float>(width);
+  for (int y = 0; y < height; ++y)
+    vs[static_cast<size_t>(y)] = (static_cast<float>(y) + 0.5f) / static_cast<float>(height);
+  out->resize(static_cast<size_t>(width) * static_cast<size_t>(height));
+  for (size_t y = 0, i = 0; y < vs.size(); ++y)
+    for (size_t x = 0; x < us.size(); ++x, ++i)
+      (*out)[i] = plane.size() > i ? plane[i] : glm::vec4(us[x], vs[y], 0, 1);
 }
 
 // The reference's test for a sampleable stage (sampling.cpp HasTexels, plus `bound`).
@@ -127,6 +126,22 @@ bool HasTexels(const StageBinding& b) {
              4 * faces * depth * static_cast<size_t>(t.width) * static_cast<size_t>(t.height);
 }
 
+// Adds the wall time of its scope to *ms.
+class Stopwatch {
+ public:
+  explicit Stopwatch(double* ms) : m_ms(ms), m_start(std::chrono::steady_clock::now()) {}
+  ~Stopwatch() {
+    *m_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - m_start)
+                 .count();
+  }
+  Stopwatch(const Stopwatch&) = delete;
+  Stopwatch& operator=(const Stopwatch&) = delete;
+
+ private:
+  double* m_ms;
+  std::chrono::steady_clock::time_point m_start;
+};
+
 struct Image {
   std::unique_ptr<gl::FloatTexture> texture;
   glm::vec4 size{1}, mode{0}, is_signed{0};
@@ -139,6 +154,11 @@ struct GlEngines::State {
   std::unique_ptr<gl::ProgramCache> cache;
   std::unique_ptr<gl::PassRunner> runner;
   std::vector<std::unique_ptr<gl::FloatTexture>> pool;  // free register-sized textures
+  // The default TC plane (u, v, 0, 1) per frame size: only ever read, so made once.
+  std::map<std::pair<int, int>, std::unique_ptr<gl::FloatTexture>> default_texcoords;
+  // Frame-sized buffers reused by every run (uploads, flags and state read back): a fresh 4 MB
+  // vector per read costs its page faults, more than the copy.
+  std::vector<glm::vec4> plane, flags, saturated, clipped, state;
 
   std::unique_ptr<gl::FloatTexture> Take(int w, int h, std::string* reason) {
     for (size_t i = 0; i < pool.size(); ++i) {
@@ -160,8 +180,8 @@ namespace {
 // Everything one run binds: the register textures (current values), TC planes, images, state.
 class RunTextures {
  public:
-  RunTextures(GlEngines::State* s, const RunRequest& r, const CpuInputs& in)
-      : m_s(s), m_r(r), m_in(in), m_w(in.width), m_h(in.height) {}
+  RunTextures(GlEngines::State* s, const RunRequest& r, const CpuInputs& in, GlTimes* times)
+      : m_s(s), m_r(r), m_in(in), m_times(times), m_w(in.width), m_h(in.height) {}
   ~RunTextures() {
     for (auto& [key, t] : m_registers) m_s->Give(std::move(t));
     for (auto& [key, t] : m_texcoords) m_s->Give(std::move(t));
@@ -174,10 +194,16 @@ class RunTextures {
     if (!t) {
       t = m_s->Take(m_w, m_h, reason);
       if (!t) return nullptr;
-      if (reg.file == RegFile::kColor)
-        t->Upload(ColorPlane(m_r, reg.index));
-      else
-        t->Fill(glm::vec4(0));
+      if (reg.file == RegFile::kColor) {
+        {
+          Stopwatch sw(&m_times->inputs_ms);
+          ColorPlane(m_r, reg.index, &m_s->plane);
+        }
+        Stopwatch sw(&m_times->upload_ms);
+        t->Upload(m_s->plane);
+      } else if (!Clear(t.get(), reason)) {
+        return nullptr;
+      }
     }
     return t.get();
   }
@@ -195,11 +221,18 @@ class RunTextures {
   }
 
   gl::FloatTexture* Texcoord(int k, std::string* reason) {
-    auto& t = m_texcoords[k];
+    const auto& given = m_r.inputs->pixels.texcoord[static_cast<size_t>(k)];
+    auto& t = given.empty() ? m_s->default_texcoords[{m_w, m_h}] : m_texcoords[k];
     if (!t) {
-      t = m_s->Take(m_w, m_h, reason);
+      t = given.empty() ? gl::FloatTexture::Create(*m_s->context, m_w, m_h, reason)
+                        : m_s->Take(m_w, m_h, reason);
       if (!t) return nullptr;
-      t->Upload(TexcoordPlane(m_r, k));
+      {
+        Stopwatch sw(&m_times->inputs_ms);
+        TexcoordPlane(given, m_w, m_h, &m_s->plane);
+      }
+      Stopwatch sw(&m_times->upload_ms);
+      t->Upload(m_s->plane);
     }
     return t.get();
   }
@@ -210,6 +243,7 @@ class RunTextures {
       const StageBinding& b = m_r.inputs->stages[static_cast<size_t>(m)];
       int w = 1, h = 1;
       std::vector<glm::vec4> texels = gl::TexelStack(b.texture, b.bound, &w, &h, &im.size);
+      Stopwatch sw(&m_times->upload_ms);
       im.texture = gl::FloatTexture::Create(*m_s->context, w, h, reason);
       if (!im.texture) return nullptr;
       im.texture->Upload(texels);
@@ -230,7 +264,7 @@ class RunTextures {
   gl::FloatTexture* State(std::string* reason) {
     if (!m_state) {
       m_state = m_s->Take(m_w, m_h, reason);
-      if (m_state) m_state->Fill(glm::vec4(0));
+      if (m_state && !Clear(m_state.get(), reason)) m_state.reset();
     }
     return m_state.get();
   }
@@ -284,9 +318,15 @@ class RunTextures {
   }
 
  private:
+  bool Clear(gl::FloatTexture* t, std::string* reason) {
+    Stopwatch sw(&m_times->upload_ms);
+    return m_s->runner->Clear(t, glm::vec4(0), reason);
+  }
+
   GlEngines::State* m_s;
   const RunRequest& m_r;
   const CpuInputs& m_in;
+  GlTimes* m_times;
   int m_w, m_h;
   std::map<int, std::unique_ptr<gl::FloatTexture>> m_registers;
   std::map<int, std::unique_ptr<gl::FloatTexture>> m_texcoords;
@@ -296,14 +336,26 @@ class RunTextures {
 
 // Per channel, over the covered pixels: flags 1 = saturated, 2 = clipped (a stage's flags
 // output).
+// Written without branches so that the compiler vectorizes it: it runs once per stage.
 void AddFlags(const std::vector<glm::vec4>& flags, const std::vector<uint8_t>& covered,
               ChannelCounts* counts) {
-  for (size_t i = 0; i < flags.size(); ++i) {
-    if (!covered[i]) continue;
-    for (int c = 0; c < 4; ++c) {
-      const int v = static_cast<int>(flags[i][c]);
-      counts->saturated[static_cast<size_t>(c)] += v & 1;
-      counts->clipped[static_cast<size_t>(c)] += (v >> 1) & 1;
+  if (flags.empty()) return;
+  const float* f = &flags[0][0];
+  const size_t n = std::min(flags.size(), covered.size());
+  for (size_t block = 0; block < n; block += 1u << 20) {  // int32 sums cannot overflow
+    std::array<int32_t, 4> s{}, k{};
+    const size_t end = std::min(n, block + (1u << 20));
+    for (size_t i = block; i < end; ++i) {
+      const int32_t keep = covered[i] != 0;
+      for (size_t c = 0; c < 4; ++c) {
+        const auto v = static_cast<int32_t>(f[4 * i + c]);
+        s[c] += keep & v;
+        k[c] += keep & (v >> 1);
+      }
+    }
+    for (size_t c = 0; c < 4; ++c) {
+      counts->saturated[c] += s[c];
+      counts->clipped[c] += k[c];
     }
   }
 }
@@ -350,6 +402,7 @@ GlEngines::~GlEngines() {
   if (m_state) {
     // Textures and programs belong to the context: release them first.
     m_state->pool.clear();
+    m_state->default_texcoords.clear();
     m_state->runner.reset();
     m_state->cache.reset();
   }
@@ -401,19 +454,38 @@ std::optional<RunOutput> GlEngines::Run(EngineKind engine, const RunRequest& r,
     return std::nullopt;
   }
   const gl::CompileStats before = s.cache->stats();
-  const CpuInputs in = ConvertInputs(r);
+  RunOutput out;
+  GlTimes& times = out.gl_times;
+  CpuInputs in;
+  {
+    Stopwatch sw(&times.inputs_ms);
+    in = ConvertInputs(r);
+  }
   const Program& program = *r.program;
   const Plan& plan = *r.plan;
   const int version = program.version.Number();
   const bool has_kill = HasOp(program, plan, IsKill);
   const bool has_depth = HasOp(program, plan, IsDepth);
   const std::string vertex = gl::FullScreenVertexShader();
-  RunOutput out;
   RunResult& res = out.result;
   res.width = in.width;
   res.height = in.height;
   res.grid_denominator = profile.grid_denominator;
-  RunTextures run(&s, r, in);
+  RunTextures run(&s, r, in, &times);
+  auto draw = [&](const gl::Pass& pass, double* ms = nullptr) {
+    Stopwatch sw(&times.draw_ms);
+    return s.runner->Run(pass, reason, ms);
+  };
+  auto read = [&](const gl::FloatTexture& t) {
+    Stopwatch sw(&times.readback_ms);
+    return t.Read();
+  };
+  auto read_into = [&](const gl::FloatTexture& t,
+                       std::vector<glm::vec4>* buffer) -> const std::vector<glm::vec4>& {
+    Stopwatch sw(&times.readback_ms);
+    t.ReadInto(buffer);
+    return *buffer;
+  };
   // The sampler state of every stage, baked into the texture stages' text (texture_emitter.h).
   codegen::SamplerKeys keys{};
   for (size_t m = 0; m < keys.size(); ++m) {
@@ -439,6 +511,7 @@ std::optional<RunOutput> GlEngines::Run(EngineKind engine, const RunRequest& r,
     if (!codegen::EmitFused(program, plan, profile, &fused, reason, &keys)) return std::nullopt;
     const gl::GlProgram* p = program_for(fused.fragment, "fused program");
     if (!p) return std::nullopt;
+    res.fused_glsl = fused.fragment;
     gl::Pass pass;
     pass.program = p;
     pass.finish = true;
@@ -450,10 +523,12 @@ std::optional<RunOutput> GlEngines::Run(EngineKind engine, const RunRequest& r,
       if (!t) return std::nullopt;
       pass.outputs.push_back(t.get());
     }
-    if (!s.runner->Run(pass, reason)) return std::nullopt;
-    const auto sat = outputs[codegen::kFusedSaturated]->Read();
-    const auto clip = outputs[codegen::kFusedClipped]->Read();
-    const auto state = outputs[codegen::kFusedState]->Read();
+    if (!draw(pass)) return std::nullopt;
+    const auto& sat = read_into(*outputs[codegen::kFusedSaturated], &s.saturated);
+    const auto& clip = read_into(*outputs[codegen::kFusedClipped], &s.clipped);
+    const auto& state = read_into(*outputs[codegen::kFusedState], &s.state);
+    const auto& r0 = read_into(*outputs[codegen::kFusedR0], &s.plane);
+    Stopwatch sw(&times.counts_ms);
     for (size_t i = 0; i < in.covered.size(); ++i) {
       if (!in.covered[i]) continue;
       for (size_t c = 0; c < 4; ++c) {
@@ -461,7 +536,7 @@ std::optional<RunOutput> GlEngines::Run(EngineKind engine, const RunRequest& r,
         res.totals.clipped[c] += static_cast<int64_t>(clip[i][static_cast<int>(c)]);
       }
     }
-    Finish(in, outputs[codegen::kFusedR0]->Read(), &state, has_kill, has_depth, &res);
+    Finish(in, r0, &state, has_kill, has_depth, &res);
     for (auto& t : outputs) s.Give(std::move(t));
   } else {
     const size_t boundary = PhaseBoundary(program);
@@ -482,7 +557,7 @@ std::optional<RunOutput> GlEngines::Run(EngineKind engine, const RunRequest& r,
           pass.program = p;
           pass.inputs.push_back({"ps_src", run.Register(reg, reason)});
           pass.outputs.push_back(target.get());
-          if (!s.runner->Run(pass, reason)) return std::nullopt;
+          if (!draw(pass)) return std::nullopt;
           run.Replace(reg, std::move(target));
         }
       }
@@ -504,9 +579,14 @@ std::optional<RunOutput> GlEngines::Run(EngineKind engine, const RunRequest& r,
       StageResult sr;
       sr.stage = stage.index;
       sr.instructions = stage.instructions;
-      if (!s.runner->Run(pass, reason, &sr.milliseconds)) return std::nullopt;
-      AddFlags(outputs[static_cast<size_t>(shader.io.flags_output)]->Read(), in.covered,
-               &sr.counts);
+      sr.glsl = shader.fragment;
+      if (!draw(pass, &sr.milliseconds)) return std::nullopt;
+      const auto& flags =
+          read_into(*outputs[static_cast<size_t>(shader.io.flags_output)], &s.flags);
+      {
+        Stopwatch sw(&times.counts_ms);
+        AddFlags(flags, in.covered, &sr.counts);
+      }
       for (size_t i = 0; i < shader.io.outputs.size(); ++i) {
         const Register& reg = shader.io.outputs[i];
         if (r.options.keep_stage_images) {
@@ -521,7 +601,7 @@ std::optional<RunOutput> GlEngines::Run(EngineKind engine, const RunRequest& r,
           im.mask = mask;
           im.width = in.width;
           im.height = in.height;
-          im.values = outputs[i]->Read();
+          im.values = read(*outputs[i]);
           // The reference's images hold the written channels of covered pixels, 0 elsewhere.
           for (size_t px = 0; px < im.values.size(); ++px)
             for (int c = 0; c < 4; ++c)
@@ -539,14 +619,16 @@ std::optional<RunOutput> GlEngines::Run(EngineKind engine, const RunRequest& r,
       }
       res.stages.push_back(std::move(sr));
     }
-    std::vector<glm::vec4> r0(in.covered.size(), glm::vec4(0));
+    std::vector<glm::vec4>& r0 = s.plane;
     if (run.HasRegister({RegFile::kTemp, 0}))
-      r0 = run.Register({RegFile::kTemp, 0}, reason)->Read();
+      read_into(*run.Register({RegFile::kTemp, 0}, reason), &r0);
+    else
+      r0.assign(in.covered.size(), glm::vec4(0));
+    if (run.HasState()) read_into(*run.State(reason), &s.state);
+    Stopwatch sw(&times.counts_ms);
     if (!alpha_lost && boundary < program.instructions.size())
       for (glm::vec4& v : r0) v.w = 0;
-    std::vector<glm::vec4> state;
-    if (run.HasState()) state = run.State(reason)->Read();
-    Finish(in, r0, run.HasState() ? &state : nullptr, has_kill, has_depth, &res);
+    Finish(in, r0, run.HasState() ? &s.state : nullptr, has_kill, has_depth, &res);
   }
   const gl::CompileStats& after = s.cache->stats();
   out.programs_compiled = after.compiles - before.compiles;

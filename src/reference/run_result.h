@@ -33,6 +33,7 @@ struct StageResult {
   std::vector<RegisterImage> written;  // registers this stage wrote, masked channels only
   ChannelCounts counts;
   double milliseconds = 0;  // engine time for this stage (0 where not measured)
+  std::string glsl;         // multipass: the stage's generated fragment shader (empty otherwise)
 };
 
 struct RunResult {
@@ -43,6 +44,7 @@ struct RunResult {
   std::vector<uint8_t> killed;      // 1 where texkill discarded the pixel (empty: none)
   std::vector<float> depth;         // texdepth/texm3x2depth output (empty: not written)
   ChannelCounts totals;
+  std::string fused_glsl;  // fused: the generated fragment shader of the whole program
 };
 
 }  // namespace ps1x
