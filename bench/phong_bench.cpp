@@ -7,6 +7,7 @@
 // Warm frames are timed; the first (cold) frame's time and the time by kind of work
 // (engine::GlTimes) are reported as counters. Nothing is asserted (the brief: no timing tests).
 #include <benchmark/benchmark.h>
+#include <fmt/format.h>
 
 #include <chrono>
 #include <filesystem>
@@ -44,7 +45,7 @@ struct Phong {
 };
 
 // The shader and its inputs: three 64x64 maps sampled bilinearly, L and H as per-pixel colours.
-Phong LoadPhong() {
+Phong LoadPhong(Filter filter = Filter::kLinear) {
   Phong p;
   std::ifstream f(std::filesystem::path(PS1X_SOURCE_DIR) / "fixtures" / "shaders" / "generated" /
                   "phong_n32_m8_nv2x.psh");
@@ -71,7 +72,7 @@ Phong LoadPhong() {
     for (int i = 0; i < kMapSide * kMapSide; ++i)
       for (int c = 0; c < 4; ++c)
         b.texture.texels.push_back(static_cast<uint8_t>((i * (c + 3) + s) & 255));
-    b.sampler.filter = Filter::kLinear;
+    b.sampler.filter = filter;
   }
   in.pixels.color[0] =
       EvaluateAffine({{0.5f, 0.5f, 0.9f, 1}, {0.3f, 0, 0, 0}, {0, 0.3f, 0, 0}}, kSide, kSide);
@@ -82,8 +83,10 @@ Phong LoadPhong() {
 
 void BM_Phong512(benchmark::State& state) {
   const auto engine = static_cast<engine::EngineKind>(state.range(0));
-  state.SetLabel(std::string(engine::EngineName(engine)));
-  Phong p = LoadPhong();
+  const Filter filter = state.range(1) != 0 ? Filter::kLinear : Filter::kNearest;
+  state.SetLabel(fmt::format("{}, {}", engine::EngineName(engine),
+                             filter == Filter::kLinear ? "linear" : "nearest"));
+  Phong p = LoadPhong(filter);
   if (!p.error.empty()) {
     state.SkipWithError(p.error.c_str());
     return;
@@ -122,9 +125,13 @@ void BM_Phong512(benchmark::State& state) {
   state.counters["passes"] = static_cast<double>(cold->result.stages.size());
   state.SetItemsProcessed(state.iterations() * kSide * kSide);
 }
+// Args: engine, then 1 for bilinear maps (the fixture's) or 0 for nearest (how much of the
+// cost is the exact 8-bit filter, which the native pass gets from the texture unit).
 BENCHMARK(BM_Phong512)
-    ->Arg(static_cast<int>(engine::EngineKind::kMultipass))
-    ->Arg(static_cast<int>(engine::EngineKind::kFused))
+    ->Args({static_cast<int>(engine::EngineKind::kMultipass), 1})
+    ->Args({static_cast<int>(engine::EngineKind::kFused), 1})
+    ->Args({static_cast<int>(engine::EngineKind::kMultipass), 0})
+    ->Args({static_cast<int>(engine::EngineKind::kFused), 0})
     ->UseRealTime()  // llvmpipe renders on its own threads
     ->Unit(benchmark::kMillisecond);
 

@@ -94,10 +94,10 @@ void ColorPlane(const RunRequest& r, int index, std::vector<glm::vec4>* out) {
   const auto& plane = px.color[static_cast<size_t>(index)];
   const ref::ColorTable value(*r.profile);
   out->resize(n);
-  for (size_t i = 0; i < n; ++i) {
-    const glm::vec4 c = plane.size() > i ? plane[i] : glm::vec4(1, 1, 1, 1);
-    for (int k = 0; k < 4; ++k) (*out)[i][k] = static_cast<float>(value(c[k]));
-  }
+  const size_t given = std::min(plane.size(), n);
+  if (given > 0) value.Convert(&plane[0].x, 4 * given, &(*out)[0].x);
+  const float white = static_cast<float>(value(1.0f));
+  std::fill(out->begin() + static_cast<std::ptrdiff_t>(given), out->end(), glm::vec4(white));
 }
 
 // TC(k) as floats; a missing set is (u, v, 0, 1) at the pixel centre, as the reference has it
@@ -337,6 +337,23 @@ class RunTextures {
 // Per channel, over the covered pixels: flags 1 = saturated, 2 = clipped (a stage's flags
 // output).
 // Written without branches so that the compiler vectorizes it: it runs once per stage.
+// counts[c] += the sum of per-pixel counts (small integers held as floats) over covered pixels.
+void SumCounts(const std::vector<glm::vec4>& plane, const std::vector<uint8_t>& covered,
+               std::array<int64_t, 4>* counts) {
+  if (plane.empty()) return;
+  const float* f = &plane[0][0];
+  const size_t n = std::min(plane.size(), covered.size());
+  for (size_t block = 0; block < n; block += 1u << 20) {  // int32 sums cannot overflow
+    std::array<int32_t, 4> s{};
+    const size_t end = std::min(n, block + (1u << 20));
+    for (size_t i = block; i < end; ++i) {
+      const int32_t keep = covered[i] != 0;
+      for (size_t c = 0; c < 4; ++c) s[c] += keep * static_cast<int32_t>(f[4 * i + c]);
+    }
+    for (size_t c = 0; c < 4; ++c) (*counts)[c] += s[c];
+  }
+}
+
 void AddFlags(const std::vector<glm::vec4>& flags, const std::vector<uint8_t>& covered,
               ChannelCounts* counts) {
   if (flags.empty()) return;
@@ -455,6 +472,7 @@ std::optional<RunOutput> GlEngines::Run(EngineKind engine, const RunRequest& r,
   }
   const gl::CompileStats before = s.cache->stats();
   RunOutput out;
+  CheckPhaseAlpha(*r.program, &out.diagnostics);  // the reference's warnings, from the text
   GlTimes& times = out.gl_times;
   CpuInputs in;
   {
@@ -529,13 +547,8 @@ std::optional<RunOutput> GlEngines::Run(EngineKind engine, const RunRequest& r,
     const auto& state = read_into(*outputs[codegen::kFusedState], &s.state);
     const auto& r0 = read_into(*outputs[codegen::kFusedR0], &s.plane);
     Stopwatch sw(&times.counts_ms);
-    for (size_t i = 0; i < in.covered.size(); ++i) {
-      if (!in.covered[i]) continue;
-      for (size_t c = 0; c < 4; ++c) {
-        res.totals.saturated[c] += static_cast<int64_t>(sat[i][static_cast<int>(c)]);
-        res.totals.clipped[c] += static_cast<int64_t>(clip[i][static_cast<int>(c)]);
-      }
-    }
+    SumCounts(sat, in.covered, &res.totals.saturated);
+    SumCounts(clip, in.covered, &res.totals.clipped);
     Finish(in, r0, &state, has_kill, has_depth, &res);
     for (auto& t : outputs) s.Give(std::move(t));
   } else {

@@ -194,6 +194,14 @@ bool Differential(Session* session, const Checked& c, const Profile& profile, un
     }
     const RunResult& e = ref->result;
     const RunResult& g = gl->result;
+    auto codes = [](const Diagnostics& ds) {
+      std::vector<std::string> out;
+      for (const Diagnostic& d : ds)
+        out.push_back(fmt::format("{}@{}:{}", d.code, d.loc.line, d.loc.col));
+      return out;
+    };
+    EXPECT_EQ(codes(gl->diagnostics), codes(ref->diagnostics)) << name << " warnings";
+    bad += codes(gl->diagnostics) != codes(ref->diagnostics);
     bad += CompareImages(name + " r0", e.r0.values, g.r0.values, kMaskAll);
     EXPECT_EQ(g.killed, e.killed) << name;
     bad += g.killed != e.killed;
@@ -510,6 +518,31 @@ TEST(GlEngines, OsMesaAndEgl_IdenticalBytes) {
 
 // ---- Program cache (design.md decision 5): a second run compiles nothing; identical stages
 // share one program.
+TEST(GlEngines, AlphaReadAfterPhase_WarnsX001OnEveryEngine_AndReadsZero) {
+  Session session(TestBackend());
+  // ps1x-reference.md 2.5: r0.a is lost at `phase`; `mov r0, r0` in phase 2 reads it (X001, line
+  // 6) and writes alpha 0, while rgb keeps 0.5 (r200's grid is 1/4096: 0.5 = 2048 counts).
+  const std::string text =
+      "ps.1.4\ndef c0, 0.5, 0.5, 0.5, 0.5\nmov r0, c0\nphase\nmov r1, c0\nmov r0, r0\n"
+      "add r0, r0, r1\n";
+  const Profile& profile = *FindBuiltinProfile("r200");
+  auto checked = Check(text, &profile);
+  ASSERT_TRUE(checked);
+  const ShaderInputs in = MakeInputs(checked->program, 3);
+  RunRequest request{&checked->program, &checked->plan, &profile, &in, {}};
+  for (EngineKind kind : {EngineKind::kReference, EngineKind::kMultipass, EngineKind::kFused}) {
+    std::string why;
+    auto out = session.Run(kind, request, &why);
+    ASSERT_TRUE(out) << why;
+    const std::string name(EngineName(kind));
+    ASSERT_EQ(out->diagnostics.size(), 1u) << name;
+    EXPECT_EQ(out->diagnostics[0].code, "X001") << name;
+    EXPECT_EQ(out->diagnostics[0].loc.line, 6) << name;
+    // r0 = (0.5 + 0.5, ..., 0 + 0.5): rgb 4096 counts, alpha 2048.
+    EXPECT_EQ(out->result.r0.values[0], glm::vec4(4096, 4096, 4096, 2048)) << name;
+  }
+}
+
 TEST(GlEngines, ProgramCache_IdenticalStagesCompileOnce_SecondRunCompilesNothing) {
   Session session(TestBackend());
   // Three identical mul_x4 stages (pow_m8.psh's squarings): one program for the three.

@@ -118,6 +118,17 @@ ColorTable::ColorTable(const Profile& profile) : m_levels(ColorLevels(profile)) 
   m_values.resize(static_cast<size_t>(m_levels) + 1);
   for (int64_t q = 0; q <= m_levels; ++q)
     m_values[static_cast<size_t>(q)] = LevelValue(q, m_levels, profile);
+  m_floats.assign(m_values.begin(), m_values.end());
+}
+
+void ColorTable::Convert(const float* in, size_t n, float* out) const {
+  const double levels = static_cast<double>(m_levels);
+  for (size_t i = 0; i < n; ++i) {
+    const float v = in[i];
+    // ColorLevel without branches to libm: NaN and negatives fail `v >= 0` and give level 0.
+    const double s = v >= 0.0f ? (v <= 1.0f ? static_cast<double>(v) : 1.0) : 0.0;
+    out[i] = m_floats[static_cast<size_t>(static_cast<int64_t>(s * levels + 0.5))];
+  }
 }
 
 double ColorTable::operator()(float v) const {

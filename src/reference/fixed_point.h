@@ -63,9 +63,13 @@ class ColorTable {
  public:
   explicit ColorTable(const Profile& profile);
   double operator()(float v) const;  // ColorValue(v, profile), bit for bit
+  // out[i] = ColorValue(in[i]) for n floats (a frame's planes; every value is exact in float).
+  void Convert(const float* in, size_t n, float* out) const;
+
  private:
   int64_t m_levels;
   std::vector<double> m_values;  // per level q
+  std::vector<float> m_floats;   // the same values as float
 };
 // Texel channel: unsigned 8-bit k -> Round(k D / 255); signed 8-bit s -> Round(s D / 128).
 double TexelValue(int k, bool is_signed, const Profile& profile);

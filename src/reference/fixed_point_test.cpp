@@ -4,6 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
+#include <vector>
+
 #include "reference/test_programs.h"
 
 namespace ps1x::ref {
@@ -100,6 +104,35 @@ TEST(ColorValue, SaturatedAndEightBit) {
   EXPECT_EQ(ColorValue(0.5f, Prof("d3d8-min")), 129);
   EXPECT_EQ(ColorValue(-0.3f, Prof("nv2x")), 0) << "saturated to 0";
   EXPECT_EQ(ColorValue(1.7f, Prof("nv2x")), 255) << "saturated to 1";
+}
+
+TEST(ColorTable, ConvertMatchesColorValueAtEveryLevelEdge) {
+  // The frame-wide conversion against the one-value rule, at each level's rounding edges
+  // (k + 0.5) / 255 and one float step either side, and at the values saturation and NaN reach.
+  std::vector<float> in = {std::nanf(""),
+                           -0.0f,
+                           -1e-30f,
+                           -2.0f,
+                           1.0f,
+                           1.0f + 1e-6f,
+                           1e30f,
+                           std::numeric_limits<float>::infinity(),
+                           -std::numeric_limits<float>::infinity()};
+  for (int k = 0; k < 255; ++k) {
+    const float edge = (static_cast<float>(k) + 0.5f) / 255.0f;
+    in.push_back(edge);
+    in.push_back(std::nextafter(edge, 0.0f));
+    in.push_back(std::nextafter(edge, 1.0f));
+  }
+  for (const char* name : {"nv2x", "r200", "d3d8-min", "float"}) {
+    const Profile& p = Prof(name);
+    const ColorTable table(p);
+    std::vector<float> out(in.size());
+    table.Convert(in.data(), in.size(), out.data());
+    for (size_t i = 0; i < in.size(); ++i)
+      EXPECT_EQ(out[i], static_cast<float>(ColorValue(in[i], p))) << name << " v=" << in[i];
+  }
+  EXPECT_EQ(ColorValue(std::nanf(""), Prof("nv2x")), 0) << "NaN reads as 0";
 }
 
 struct ModRow {

@@ -111,7 +111,6 @@ class Interpreter {
  private:
   // ---- setup
   void LoadConstants();
-  void CheckPhaseAlpha(Diagnostics* diags) const;
   size_t PhaseBoundary() const;
 
   // ---- per pixel
@@ -163,44 +162,6 @@ size_t Interpreter::PhaseBoundary() const {
   for (size_t i = 0; i < m_program.instructions.size(); ++i)
     if (m_program.instructions[i].op == Opcode::kPhase) return i;
   return m_program.instructions.size();
-}
-
-void Interpreter::CheckPhaseAlpha(Diagnostics* diags) const {
-  size_t boundary = PhaseBoundary();
-  if (boundary == m_program.instructions.size()) return;
-  std::array<bool, kMaxTemps> alpha_lost;
-  alpha_lost.fill(true);
-  const auto& list = m_program.instructions;
-  for (size_t i = boundary + 1; i < list.size(); ++i) {
-    // A pair reads before it writes: collect the reads of both halves first.
-    size_t end = i + 1;
-    while (end < list.size() && list[end].coissue) ++end;
-    for (size_t k = i; k < end; ++k) {
-      const Instruction& ins = list[k];
-      if (Info(ins.op).kind != OpKind::kArith) continue;
-      for (const auto& src : ins.srcs) {
-        if (src.reg.file != RegFile::kTemp || src.reg.index < 0 || src.reg.index >= kMaxTemps)
-          continue;
-        uint8_t ch = SelectorChannels(src.selector, ArithSourceChannels(ins));
-        if ((ch & kMaskA) && alpha_lost[src.reg.index]) {
-          diags->push_back(
-              {Severity::kWarning, "X001", m_program.file, src.loc,
-               fmt::format("expected r{0}.a to be written after `phase` before it is read, "
-                           "found a read of the alpha lost at the phase marker "
-                           "(ps1x-reference.md 2.5); the reference reads it as 0",
-                           src.reg.index)});
-          alpha_lost[src.reg.index] = false;  // one warning per register
-        }
-      }
-    }
-    for (size_t k = i; k < end; ++k) {
-      const Instruction& ins = list[k];
-      if (ins.dst && ins.dst->reg.file == RegFile::kTemp && (ins.dst->mask & kMaskA) &&
-          ins.dst->reg.index >= 0 && ins.dst->reg.index < kMaxTemps && WritesRegister(ins))
-        alpha_lost[ins.dst->reg.index] = false;
-    }
-    i = end - 1;
-  }
 }
 
 void Interpreter::InitPixel(int x, int y, PixelState* px) const {
@@ -678,7 +639,7 @@ ReferenceOutput Interpreter::Run() {
   const size_t pixels =
       static_cast<size_t>(std::max(m_width, 0)) * static_cast<size_t>(std::max(m_height, 0));
   LoadConstants();
-  CheckPhaseAlpha(&output.diagnostics);
+  CheckPhaseAlpha(m_program, &output.diagnostics);
 
   // Live stages in order, each with its stage-result slot and images of the registers written.
   const size_t boundary = PhaseBoundary();
@@ -799,6 +760,47 @@ ReferenceOutput Interpreter::Run() {
 }
 
 }  // namespace
+
+void CheckPhaseAlpha(const Program& program, Diagnostics* diags) {
+  size_t boundary = program.instructions.size();
+  for (size_t i = 0; i < program.instructions.size() && boundary == program.instructions.size();
+       ++i)
+    if (program.instructions[i].op == Opcode::kPhase) boundary = i;
+  if (boundary == program.instructions.size()) return;
+  std::array<bool, kMaxTemps> alpha_lost;
+  alpha_lost.fill(true);
+  const auto& list = program.instructions;
+  for (size_t i = boundary + 1; i < list.size(); ++i) {
+    // A pair reads before it writes: collect the reads of both halves first.
+    size_t end = i + 1;
+    while (end < list.size() && list[end].coissue) ++end;
+    for (size_t k = i; k < end; ++k) {
+      const Instruction& ins = list[k];
+      if (Info(ins.op).kind != OpKind::kArith) continue;
+      for (const auto& src : ins.srcs) {
+        if (src.reg.file != RegFile::kTemp || src.reg.index < 0 || src.reg.index >= kMaxTemps)
+          continue;
+        uint8_t ch = SelectorChannels(src.selector, ArithSourceChannels(ins));
+        if ((ch & kMaskA) && alpha_lost[src.reg.index]) {
+          diags->push_back(
+              {Severity::kWarning, "X001", program.file, src.loc,
+               fmt::format("expected r{0}.a to be written after `phase` before it is read, "
+                           "found a read of the alpha lost at the phase marker "
+                           "(ps1x-reference.md 2.5); every engine reads it as 0",
+                           src.reg.index)});
+          alpha_lost[src.reg.index] = false;  // one warning per register
+        }
+      }
+    }
+    for (size_t k = i; k < end; ++k) {
+      const Instruction& ins = list[k];
+      if (ins.dst && ins.dst->reg.file == RegFile::kTemp && (ins.dst->mask & kMaskA) &&
+          ins.dst->reg.index >= 0 && ins.dst->reg.index < kMaxTemps && WritesRegister(ins))
+        alpha_lost[ins.dst->reg.index] = false;
+    }
+    i = end - 1;
+  }
+}
 
 int RegisterToUnorm8(double value, const Profile& profile) {
   if (profile.IsFloat())

@@ -70,6 +70,11 @@ struct ReferenceOutput {
 // Round(clamp(k, 0, D) * 255, D)). `-o x.png` and PixelTrace::final_8bit use this.
 int RegisterToUnorm8(double value, const Profile& profile);
 
+// Warning X001 for each r#.a read after the ps.1.4 `phase` marker before it is written again
+// (ps1x-reference.md 2.5; every engine reads that alpha as 0). A property of the text, so all
+// engines report it alike.
+void CheckPhaseAlpha(const Program& program, Diagnostics* diags);
+
 // Expects a validated program and its plan. Never throws on user input.
 ReferenceOutput RunReference(const Program& program, const Plan& plan, const Profile& profile,
                              const ShaderInputs& inputs, const ReferenceOptions& options = {});
