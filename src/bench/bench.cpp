@@ -6,6 +6,7 @@
 #include <cmath>
 #include <ctime>
 #include <fstream>
+#include <memory>
 
 #include "asm/parser.h"
 #include "bench/native_pass.h"
@@ -88,8 +89,20 @@ std::vector<float> FrameXs(int width, int height) {
   return xs;
 }
 
+// Progress steps of one method: a float pass is timed once per backend; a ps.1.x method is
+// swept once, then the reference timed once and each GL engine on every backend.
+int StepsOf(const BenchOptions& o, bool glsl) {
+  const int backends = static_cast<int>(o.backends.size());
+  if (glsl) return backends;
+  int steps = 1;
+  for (engine::EngineKind e : o.engines)
+    steps += e == engine::EngineKind::kReference ? 1 : backends;
+  return steps;
+}
+
+// Times the pass on one backend; the first backend's call also measures its error.
 void RunGlslMethod(const BenchOptions& o, NativePass* native, const std::string& why_none,
-                   MethodResult* r) {
+                   const std::string& backend, bool measure, MethodResult* r) {
   const Method& m = r->method;
   const double n = m.ns.front();
   // Timed first, so that its first run is the cold one (the program compiles there).
@@ -99,7 +112,7 @@ void RunGlslMethod(const BenchOptions& o, NativePass* native, const std::string&
     longer.warmup = std::max(o.warmup, 2);
     longer.repeats = std::max(o.repeats, 15);
     std::vector<float> frame = FrameXs(o.frame_width, o.frame_height);
-    r->timings.push_back(TimeRuns("native-glsl", longer, [&](OneRun* one, std::string* why) {
+    Timing t = TimeRuns("native-glsl", longer, [&](OneRun* one, std::string* why) {
       NativeRun run;
       if (!native->Run(m.glsl_expression, n, frame, o.frame_width, o.frame_height, &run, why))
         return false;
@@ -108,13 +121,17 @@ void RunGlslMethod(const BenchOptions& o, NativePass* native, const std::string&
       one->compiled = run.compile_milliseconds > 0 ? 1 : 0;
       one->draw_ms = run.draw_milliseconds;
       return true;
-    }));
+    });
+    t.backend = backend;
+    r->timings.push_back(t);
   } else {
     Timing t;
     t.engine = "native-glsl";
+    t.backend = backend;
     t.reason = why_none;
     r->timings.push_back(t);
   }
+  if (!measure) return;
   std::vector<float> xs = FrameXs(kSweepLevels, 1);
   std::vector<float> values;
   if (native) {
@@ -141,6 +158,29 @@ void RunGlslMethod(const BenchOptions& o, NativePass* native, const std::string&
   }
   r->error = MeasureError(samples);
   r->measured = true;
+
+  // The sphere: the pass run on every pixel's own x (rendered where GL is; otherwise each
+  // pixel's value is the sweep's at its level, the same float expression).
+  const std::vector<SpherePixel> sphere = SpherePixels(kSphereSide, 1);
+  std::vector<float> sphere_x;
+  for (const SpherePixel& px : sphere)
+    sphere_x.push_back(px.covered ? static_cast<float>(px.level) / 255.0f : 0.0f);
+  std::vector<float> shown;
+  NativeRun run;
+  std::string why;
+  if (native && r->error_source == "native-glsl" &&
+      native->Run(m.glsl_expression, n, sphere_x, kSphereSide, kSphereSide, &run, &why)) {
+    shown = run.values;
+    r->sphere_source = "native-glsl";
+  } else {
+    for (const SpherePixel& px : sphere) shown.push_back(values[static_cast<size_t>(px.level)]);
+    r->sphere_source = "cpu-float";
+  }
+  std::vector<Sample> on_sphere;
+  for (size_t i = 0; i < sphere.size(); ++i)
+    if (sphere[i].covered)
+      on_sphere.push_back({shown[i], std::pow(sphere[i].level / 255.0, n), Unorm8(shown[i]), 0});
+  r->sphere = MeasureImageError(on_sphere);
 }
 
 struct Prepared {
@@ -149,8 +189,17 @@ struct Prepared {
   const Profile* profile = nullptr;
 };
 
-void RunPs1xMethod(const BenchOptions& o, engine::Session* session, const Progress& progress,
-                   int* done, int total, MethodResult* r) {
+struct BackendSession {
+  std::string backend;
+  engine::Session* session = nullptr;
+};
+
+// The error sweep and the sphere on the reference, then the timings: the reference once, each
+// GL engine on every backend.
+void RunPs1xMethod(const BenchOptions& o, const std::vector<BackendSession>& sessions,
+                   const Progress& progress, int* done, int total, MethodResult* r) {
+  engine::Session* session = sessions.front().session;
+  const int steps = StepsOf(o, false);
   const Method& m = r->method;
   Prepared p;
   p.profile = FindBuiltinProfile(m.profile);
@@ -159,7 +208,7 @@ void RunPs1xMethod(const BenchOptions& o, engine::Session* session, const Progre
   if (parsed.program) v = Validate(*parsed.program, p.profile);
   if (!parsed.program || !v.valid() || !v.report.plan || !p.profile) {
     r->reason = "the shader does not validate";
-    *done += 1 + static_cast<int>(o.engines.size());
+    *done += steps;
     return;
   }
   p.program = std::move(*parsed.program);
@@ -180,7 +229,7 @@ void RunPs1xMethod(const BenchOptions& o, engine::Session* session, const Progre
   ++*done;
   if (!oracle) {
     r->reason = why;
-    *done += static_cast<int>(o.engines.size());
+    *done += steps - 1;
     return;
   }
   std::vector<Sample> samples;
@@ -196,28 +245,54 @@ void RunPs1xMethod(const BenchOptions& o, engine::Session* session, const Progre
   r->measured = true;
   r->error_source = "reference";
 
-  ShaderInputs frame = MakeInputs(m, o.frame_width, o.frame_height);
-  for (engine::EngineKind e : o.engines) {
-    progress(*done, total, fmt::format("{} {}", m.id, engine::EngineName(e)));
-    engine::RunRequest treq = req;
-    treq.inputs = &frame;
-    Timing t = TimeRuns(std::string(engine::EngineName(e)), o, [&](OneRun* one, std::string* w) {
-      auto out = session->Run(e, treq, w);
-      if (!out) return false;
-      one->ms = out->milliseconds;
-      one->compile_ms = out->compile_milliseconds;
-      one->compiled = out->programs_compiled;
-      return true;
-    });
-    if (t.available && e != engine::EngineKind::kReference) {
-      std::string w;
-      auto gl = session->Run(e, req, &w);
-      t.matches_reference = gl && gl->result.r0.values.size() == vals.size() &&
-                            std::equal(vals.begin(), vals.end(), gl->result.r0.values.begin());
+  // The sphere, rendered on the oracle: each covered pixel runs the method on its own x and n.
+  progress(*done, total, m.id + " sphere");
+  const std::vector<SpherePixel> sphere = SpherePixels(kSphereSide, rows);
+  ShaderInputs sphere_inputs = MakeSphereInputs(m, sphere, kSphereSide);
+  engine::RunRequest sreq = req;
+  sreq.inputs = &sphere_inputs;
+  if (auto shown = session->Run(engine::EngineKind::kReference, sreq, &why)) {
+    std::vector<Sample> on_sphere;
+    const auto& sv = shown->result.r0.values;
+    for (size_t i = 0; i < sphere.size(); ++i) {
+      if (!sphere[i].covered) continue;
+      const double c = sv[i].r;
+      on_sphere.push_back(
+          {p.profile->IsFloat() ? c : c / p.profile->grid_denominator,
+           std::pow(sphere[i].level / 255.0, m.ns[static_cast<size_t>(sphere[i].row)]),
+           RegisterToUnorm8(c, *p.profile), 0});
     }
-    r->timings.push_back(t);
-    ++*done;
+    r->sphere = MeasureImageError(on_sphere);
+    r->sphere_source = "reference";
   }
+
+  ShaderInputs frame = MakeInputs(m, o.frame_width, o.frame_height);
+  for (const BackendSession& b : sessions)
+    for (engine::EngineKind e : o.engines) {
+      const bool gl = e != engine::EngineKind::kReference;
+      if (!gl && b.session != session) continue;  // the reference uses no GL: timed once
+      progress(*done, total,
+               fmt::format("{} {}{}", m.id, engine::EngineName(e), gl ? " on " + b.backend : ""));
+      engine::RunRequest treq = req;
+      treq.inputs = &frame;
+      Timing t = TimeRuns(std::string(engine::EngineName(e)), o, [&](OneRun* one, std::string* w) {
+        auto out = b.session->Run(e, treq, w);
+        if (!out) return false;
+        one->ms = out->milliseconds;
+        one->compile_ms = out->compile_milliseconds;
+        one->compiled = out->programs_compiled;
+        return true;
+      });
+      if (gl) t.backend = b.backend;
+      if (t.available && gl) {
+        std::string w;
+        auto run = b.session->Run(e, req, &w);
+        t.matches_reference = run && run->result.r0.values.size() == vals.size() &&
+                              std::equal(vals.begin(), vals.end(), run->result.r0.values.begin());
+      }
+      r->timings.push_back(t);
+      ++*done;
+    }
 }
 
 }  // namespace
@@ -245,39 +320,56 @@ BenchReport RunBench(const BenchOptions& o, const Progress& progress_in) {
   std::vector<Method> catalog = BuildCatalog(o.catalog);
   int total = 0;
   for (const Method& m : catalog)
-    if (m.fits) total += m.IsGlsl() ? 1 : 1 + static_cast<int>(o.engines.size());
-  for (Method& m : catalog) report.results.push_back({std::move(m), false, "", "", {}, {}});
+    if (m.fits) total += StepsOf(o, m.IsGlsl());
+  for (Method& m : catalog) {
+    MethodResult r;
+    r.method = std::move(m);
+    report.results.push_back(std::move(r));
+  }
   int done = 0;
 
-  // The float GLSL passes first, in their own context, released before the engines' session
-  // makes its own current (a GL context is an object passed in, never shared state).
-  {
+  // The float GLSL passes first, each backend in its own context, released before the engines'
+  // sessions make theirs (a GL context is an object passed in, never shared state).
+  for (size_t bi = 0; bi < o.backends.size(); ++bi) {
+    const std::string backend(engine::BackendName(o.backends[bi]));
     std::string why_none;
     std::unique_ptr<NativePass> native = NativePass::Create(
-        o.backend == engine::BackendKind::kEgl ? gl::Backend::kEgl : gl::Backend::kOsMesa,
+        o.backends[bi] == engine::BackendKind::kEgl ? gl::Backend::kEgl : gl::Backend::kOsMesa,
         &why_none);
-    if (native) report.renderer = native->Renderer();
+    if (native && report.renderer.empty()) report.renderer = native->Renderer();
     for (MethodResult& r : report.results) {
       if (!r.method.fits || !r.method.IsGlsl()) continue;
-      progress(done, total, r.method.id);
-      RunGlslMethod(o, native.get(), why_none, &r);
+      progress(done, total, r.method.id + " on " + backend);
+      RunGlslMethod(o, native.get(), why_none, backend, bi == 0, &r);
       ++done;
     }
   }
   for (const MethodResult& r : report.results)
-    if (r.method.family == Family::kExact && !r.timings.empty() && r.timings[0].available)
-      report.exact_ms_per_mpix = r.timings[0].ms_per_mpix;
+    if (r.method.family == Family::kExact)
+      for (const Timing& t : r.timings)
+        if (t.available) report.exact_by_backend[t.backend] = t.ms_per_mpix;
+  const std::string first(engine::BackendName(o.backends.front()));
+  if (report.exact_by_backend.count(first))
+    report.exact_ms_per_mpix = report.exact_by_backend[first];
 
-  engine::Session session(o.backend);
+  std::vector<std::unique_ptr<engine::Session>> owned;
+  std::vector<BackendSession> sessions;
+  for (engine::BackendKind b : o.backends) {
+    owned.push_back(std::make_unique<engine::Session>(b));
+    sessions.push_back({std::string(engine::BackendName(b)), owned.back().get()});
+  }
   for (MethodResult& r : report.results) {
     if (!r.method.fits || r.method.IsGlsl()) continue;
-    RunPs1xMethod(o, &session, progress, &done, total, &r);
+    RunPs1xMethod(o, sessions, progress, &done, total, &r);
   }
-  if (report.renderer.empty()) report.renderer = session.RendererDescription();
+  if (report.renderer.empty()) report.renderer = sessions.front().session->RendererDescription();
   for (MethodResult& r : report.results)
-    for (Timing& t : r.timings)
-      if (t.available && report.exact_ms_per_mpix && *report.exact_ms_per_mpix > 0)
-        t.ratio_to_exact = t.ms_per_mpix / *report.exact_ms_per_mpix;
+    for (Timing& t : r.timings) {
+      // The reference has no backend: its ratio is to the first backend's exact pass.
+      auto it = report.exact_by_backend.find(t.backend.empty() ? first : t.backend);
+      if (t.available && it != report.exact_by_backend.end() && it->second > 0)
+        t.ratio_to_exact = t.ms_per_mpix / it->second;
+    }
   progress(total, total, "done");
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return report;

@@ -27,17 +27,26 @@ Banding BandingOf(const std::vector<int>& outputs) {
 }
 }  // namespace
 
+ImageError MeasureImageError(const std::vector<Sample>& samples) {
+  ImageError e;
+  e.pixels = samples.size();
+  double sum_sq = 0;
+  for (const Sample& x : samples) {
+    const double d = std::abs(x.value - x.exact);
+    e.max_error = std::max(e.max_error, d);
+    sum_sq += d * d;
+  }
+  if (!samples.empty()) e.rms_error = std::sqrt(sum_sq / static_cast<double>(samples.size()));
+  return e;
+}
+
 ErrorStats MeasureError(const std::vector<Sample>& samples) {
   ErrorStats s;
   s.samples = samples.size();
   if (samples.empty()) return s;
-  double sum_sq = 0;
-  for (const Sample& x : samples) {
-    double e = std::abs(x.value - x.exact);
-    s.max_error = std::max(s.max_error, e);
-    sum_sq += e * e;
-  }
-  s.rms_error = std::sqrt(sum_sq / static_cast<double>(samples.size()));
+  const ImageError e = MeasureImageError(samples);
+  s.max_error = e.max_error;
+  s.rms_error = e.rms_error;
 
   int groups = 0;
   s.min_levels = 1 << 30;

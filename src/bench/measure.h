@@ -38,6 +38,17 @@ struct ErrorStats {
 // Samples must be ordered by group, then by increasing x inside a group.
 ErrorStats MeasureError(const std::vector<Sample>& samples);
 
+// The error over the pixels of a rendered image (the sphere): max and RMS of |value - exact|
+// over the samples, in reals and in 8-bit steps. No banding: pixels have no order of x.
+struct ImageError {
+  size_t pixels = 0;
+  double max_error = 0;
+  double rms_error = 0;
+  double max_steps() const { return max_error * 255.0; }
+  double rms_steps() const { return rms_error * 255.0; }
+};
+ImageError MeasureImageError(const std::vector<Sample>& samples);
+
 // round(255 v) for v clamped to [0,1], ties up: the 8-bit target value of an exact result.
 int Unorm8(double v);
 

@@ -23,6 +23,16 @@ TEST(Measure, TinyExample_ByHand) {
   EXPECT_EQ(e.ideal_largest_step, 128);
 }
 
+TEST(Measure, ImageError_MaxAndRmsOverPixels_ByHand) {
+  // Errors 0.2, 0.1 (order free): max 0.2, RMS sqrt((0.04 + 0.01) / 2) = sqrt(0.025).
+  ImageError e = MeasureImageError({{0.3, 0.1, 0, 0}, {0.5, 0.6, 0, 0}});
+  EXPECT_EQ(e.pixels, 2u);
+  EXPECT_NEAR(e.max_error, 0.2, 1e-15);
+  EXPECT_NEAR(e.rms_error, std::sqrt(0.025), 1e-15);
+  EXPECT_NEAR(e.max_steps(), 51.0, 1e-12);
+  EXPECT_EQ(MeasureImageError({}).rms_error, 0.0) << "no pixels: zero, not NaN";
+}
+
 TEST(Measure, Groups_LevelsAveragedJumpsWithinGroupsOnly) {
   // Group 0 outputs 0, 0, 10 (2 levels); group 1 outputs 200, 201, 202 (3 levels). The jump
   // from 10 to 200 crosses groups and must not count.

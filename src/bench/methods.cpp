@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <glm/glm.hpp>
 #include <optional>
 
 #include "asm/parser.h"
@@ -436,6 +437,45 @@ ShaderInputs MakeInputs(const Method& method, int width, int height) {
   bind(0, SweepTexture());
   if (method.per_pixel && !method.n_codes.empty()) bind(1, CodeTexture(method.n_codes));
   for (const auto& t : method.tables) bind(t.stage, t.texture);
+  return in;
+}
+
+std::vector<SpherePixel> SpherePixels(int side, int rows) {
+  const glm::dvec3 l = glm::normalize(glm::dvec3(-0.4, 0.5, 1.0));
+  const glm::dvec3 h = glm::normalize(l + glm::dvec3(0, 0, 1));
+  const double radius = side / 2.0;
+  std::vector<SpherePixel> out(static_cast<size_t>(side) * static_cast<size_t>(side));
+  for (int y = 0; y < side; ++y)
+    for (int x = 0; x < side; ++x) {
+      // Pixel centre on the disc, y up.
+      const double px = (x + 0.5 - radius) / radius, py = (radius - (y + 0.5)) / radius;
+      const double r2 = px * px + py * py;
+      SpherePixel& p =
+          out[static_cast<size_t>(y) * static_cast<size_t>(side) + static_cast<size_t>(x)];
+      if (r2 >= 1.0) continue;
+      const glm::dvec3 n(px, py, std::sqrt(1.0 - r2));
+      p.covered = true;
+      p.level = Unorm8(std::max(glm::dot(n, h), 0.0));
+      p.row = std::min(rows - 1, y * rows / side);
+    }
+  return out;
+}
+
+ShaderInputs MakeSphereInputs(const Method& method, const std::vector<SpherePixel>& pixels,
+                              int side) {
+  ShaderInputs in = MakeInputs(method, side, side);
+  const int rows = std::max<int>(1, static_cast<int>(method.ns.size()));
+  std::vector<glm::vec4> plane(pixels.size(), glm::vec4(0.5f / kSweepLevels, 0, 0, 1));
+  in.pixels.coverage.assign(pixels.size(), 0);
+  for (size_t i = 0; i < pixels.size(); ++i) {
+    if (!pixels[i].covered) continue;
+    in.pixels.coverage[i] = 1;
+    // The sweep frame's u and v at pixel (level, row): the same float operations.
+    plane[i] =
+        glm::vec4((static_cast<float>(pixels[i].level) + 0.5f) / kSweepLevels,
+                  (static_cast<float>(pixels[i].row) + 0.5f) / static_cast<float>(rows), 0, 1);
+  }
+  for (int s = 0; s < 3; ++s) in.pixels.texcoord[static_cast<size_t>(s)] = plane;
   return in;
 }
 

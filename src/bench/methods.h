@@ -79,6 +79,27 @@ ShaderInputs MakeInputs(const Method& method, int width, int height);
 // The sweep frame: 256 x ns.size(); pixel (k, row) is x = k/255 with exponent ns[row].
 constexpr int kSweepLevels = 256;
 
+// The rendered sphere of the error "over a rendered sphere" (issue 7 "Measures"): a unit sphere
+// filling a side x side frame (radius side/2), seen from V = (0, 0, 1) and lit by the
+// directional light L = normalize(-0.4, 0.5, 1) (up and to the left, so the highlight sits off
+// centre and the terminator crosses the disc). A covered pixel's x is max(N.H, 0), H =
+// normalize(L + V), as the 8-bit level an interpolated colour or a normal map would give
+// (round(255 x), ties up); its exponent row runs top to bottom through the method's rows (one
+// row for a uniform n), as an exponent map would.
+struct SpherePixel {
+  bool covered = false;
+  int level = 0;  // 0..255
+  int row = 0;    // index into Method::ns
+};
+constexpr int kSphereSide = 128;
+std::vector<SpherePixel> SpherePixels(int side, int rows);
+
+// The method's inputs for the sphere frame: the sweep's textures, with every texture coordinate
+// set per pixel to the sweep pixel (level, row) that it shows, so each covered pixel runs the
+// method on exactly its own x and n; uncovered pixels are outside the coverage mask.
+ShaderInputs MakeSphereInputs(const Method& method, const std::vector<SpherePixel>& pixels,
+                              int side);
+
 // Schlick's rational approximation of x^n (Graphics Gems IV, 1994), in double.
 double Schlick(double x, double n);
 

@@ -128,6 +128,63 @@ TEST(Catalog, PerPixel_OneCodePerRow_RangeFromMToMaxN) {
   EXPECT_EQ(m->texture_stages, 2);
 }
 
+TEST(Sphere, LevelsAndRows_ByHand) {
+  // L = normalize(-0.4, 0.5, 1) = (-0.33686, 0.42107, 0.84215); L + V = (-0.33686, 0.42107,
+  // 1.84215), |L + V| = 1.91945, H = (-0.17550, 0.21937, 0.95973).
+  const int side = 128;  // radius 64; pixel (x, y) has N.xy = ((x + 0.5 - 64), (63.5 - y)) / 64
+  const auto px = SpherePixels(side, 4);
+  auto at = [&](int x, int y) { return px[static_cast<size_t>(y * side + x)]; };
+  // (64, 64): N = (0.0078125, -0.0078125, 0.99994); N.H = -0.00137 - 0.00171 + 0.95967 =
+  // 0.95658, 255 x = 243.93 -> 244.
+  EXPECT_TRUE(at(64, 64).covered);
+  EXPECT_EQ(at(64, 64).level, 244);
+  // N = H at x = 64 - 0.5 - 0.1755 * 64 = 52.3, y = 64 - 0.5 - 0.2194 * 64 = 49.5: (52, 49) is
+  // within 0.6 degrees of H, x >= 254.5 / 255: level 255.
+  EXPECT_EQ(at(52, 49).level, 255);
+  // (108, 108): N = (0.69531, -0.69531, 0.18190), N.H = -0.12203 - 0.15253 + 0.17458 < 0: 0.
+  EXPECT_TRUE(at(108, 108).covered);
+  EXPECT_EQ(at(108, 108).level, 0);
+  // Corners lie outside the disc; the disc holds about pi 64^2 = 12868 pixel centres.
+  EXPECT_FALSE(at(0, 0).covered);
+  EXPECT_FALSE(at(127, 127).covered);
+  size_t covered = 0;
+  for (const auto& p : px) covered += p.covered;
+  EXPECT_NEAR(static_cast<double>(covered), 3.14159265 * 64 * 64, 0.005 * 12868);
+  // Four rows over 128 pixel rows, top to bottom: y 0..31 row 0, ..., y 96..127 row 3.
+  EXPECT_EQ(at(64, 31).row, 0);
+  EXPECT_EQ(at(64, 32).row, 1);
+  EXPECT_EQ(at(64, 127).row, 3);
+}
+
+TEST(Sphere, EachPixelRunsTheSweepPixelOfItsLevelAndRow) {
+  // Differential: the sphere frame on the reference shows, at every covered pixel, exactly
+  // what the sweep frame shows at (level, row), so the sphere error is the method's own.
+  const auto catalog = SmallCatalog({Family::kApprox, Family::kLut2d}, {8});
+  for (const char* id : {"approx-m8-perpixel-qa@nv2x", "lut2d@r200"}) {
+    const Method* m = Find(catalog, id);
+    ASSERT_TRUE(m && m->fits) << id;
+    ParseResult parsed = Parse(m->shader, m->id);
+    const Profile& p = *FindBuiltinProfile(m->profile);
+    ValidationResult v = Validate(*parsed.program, &p);
+    const int rows = static_cast<int>(m->ns.size());
+    const auto sweep =
+        RunReference(*parsed.program, *v.report.plan, p, MakeInputs(*m, kSweepLevels, rows));
+    const int side = 48;
+    const auto pixels = SpherePixels(side, rows);
+    const auto sphere =
+        RunReference(*parsed.program, *v.report.plan, p, MakeSphereInputs(*m, pixels, side));
+    int checked = 0;
+    for (size_t i = 0; i < pixels.size(); ++i) {
+      if (!pixels[i].covered) continue;
+      const size_t at = static_cast<size_t>(pixels[i].row * kSweepLevels + pixels[i].level);
+      ASSERT_EQ(sphere.result.r0.values[i], sweep.result.r0.values[at])
+          << id << " pixel " << i << " level " << pixels[i].level << " row " << pixels[i].row;
+      ++checked;
+    }
+    EXPECT_GT(checked, 1500) << id;
+  }
+}
+
 TEST(Schlick, ByHand) {
   // 0.5 / (20 - 10 + 0.5) = 1/21; exact at 0 and 1.
   EXPECT_DOUBLE_EQ(Schlick(0.5, 20), 0.5 / 10.5);

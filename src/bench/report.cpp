@@ -18,6 +18,7 @@ namespace {
 
 json TimingJson(const Timing& t) {
   json j = {{"engine", t.engine}, {"available", t.available}};
+  if (!t.backend.empty()) j["backend"] = t.backend;
   if (!t.available) {
     j["reason"] = t.reason;
     return j;
@@ -47,10 +48,37 @@ json ErrorJson(const ErrorStats& e) {
           {"ideal_largest_step", e.ideal_largest_step}};
 }
 
-const Timing* Find(const MethodResult& r, const std::string& engine) {
+// The timing of an engine on a backend; "" = the first one of that engine (the reference has
+// no backend, so any backend asks find it).
+const Timing* Find(const MethodResult& r, const std::string& engine,
+                   const std::string& backend = "") {
   for (const Timing& t : r.timings)
-    if (t.engine == engine) return &t;
+    if (t.engine == engine && (backend.empty() || t.backend.empty() || t.backend == backend))
+      return &t;
   return nullptr;
+}
+
+// The table's timing columns: native and each GL engine per backend, the reference once.
+struct Column {
+  std::string engine, backend, title;
+};
+std::vector<Column> Columns(const BenchReport& r) {
+  const bool several = r.options.backends.size() > 1;
+  std::vector<Column> out;
+  for (auto b : r.options.backends) {
+    const std::string backend(engine::BackendName(b));
+    const std::string at = several ? "@" + backend : "";
+    out.push_back({"native-glsl", backend, "native-glsl" + at});
+    for (auto e : r.options.engines) {
+      const std::string name(engine::EngineName(e));
+      if (e == engine::EngineKind::kReference) {
+        if (b == r.options.backends.front()) out.push_back({name, "", name});
+      } else {
+        out.push_back({name, backend, name + at});
+      }
+    }
+  }
+  return out;
 }
 
 std::string Csv(const std::string& s) {
@@ -71,6 +99,12 @@ std::string Quote(const std::string& s) {  // a gnuplot double-quoted string
   return out + "\"";
 }
 
+size_t SpherePixelCount() {
+  size_t n = 0;
+  for (const SpherePixel& p : SpherePixels(kSphereSide, 1)) n += p.covered;
+  return n;
+}
+
 }  // namespace
 
 json ReportJson(const BenchReport& r) {
@@ -81,7 +115,10 @@ json ReportJson(const BenchReport& r) {
                   {"repeats", r.options.repeats},
                   {"warmup", r.options.warmup},
                   {"frame", {r.options.frame_width, r.options.frame_height}},
-                  {"backend", std::string(engine::BackendName(r.options.backend))}};
+                  {"backend", std::string(engine::BackendName(r.options.backends.front()))}};
+  json backends = json::array();
+  for (auto b : r.options.backends) backends.push_back(std::string(engine::BackendName(b)));
+  options["backends"] = backends;
   json engines = json::array();
   for (auto e : r.options.engines) engines.push_back(std::string(engine::EngineName(e)));
   options["engines"] = engines;
@@ -111,6 +148,14 @@ json ReportJson(const BenchReport& r) {
     if (m.measured) {
       j["error_source"] = m.error_source;
       j["error"] = ErrorJson(m.error);
+      if (m.sphere)
+        j["sphere_error"] = {{"pixels", m.sphere->pixels},
+                             {"source", m.sphere_source},
+                             {"side", kSphereSide},
+                             {"max", m.sphere->max_error},
+                             {"rms", m.sphere->rms_error},
+                             {"max_steps", m.sphere->max_steps()},
+                             {"rms_steps", m.sphere->rms_steps()}};
     } else if (x.fits) {
       j["reason"] = m.reason;
     }
@@ -125,6 +170,7 @@ json ReportJson(const BenchReport& r) {
           {"seconds", r.seconds},
           {"options", options},
           {"exact_ms_per_mpix", r.exact_ms_per_mpix ? json(*r.exact_ms_per_mpix) : json(nullptr)},
+          {"exact_ms_per_mpix_by_backend", r.exact_by_backend},
           {"chart_engine", ChartEngine(r)},
           {"methods", methods}};
 }
@@ -132,7 +178,8 @@ json ReportJson(const BenchReport& r) {
 std::string ReportCsv(const BenchReport& r) {
   std::string out =
       "id,family,profile,per_pixel,m,constants,n,fits,version,arithmetic_slots,texture_stages,"
-      "max_error,rms_error,max_steps,rms_steps,levels,ideal_levels,largest_step,engine,"
+      "max_error,rms_error,max_steps,rms_steps,levels,ideal_levels,largest_step,sphere_max_steps,"
+      "sphere_rms_steps,engine,backend,"
       "available,ms_per_mpix,median_ms,cold_ms,compile_ms,ratio_to_exact,matches_reference,"
       "reason\n";
   for (const MethodResult& m : r.results) {
@@ -146,14 +193,16 @@ std::string ReportCsv(const BenchReport& r) {
                                  m.error.rms_error, m.error.max_steps(), m.error.rms_steps(),
                                  m.error.levels, m.error.ideal_levels, m.error.largest_step)
                    : std::string(",,,,,,");
+    err += m.sphere ? fmt::format(",{:.4f},{:.4f}", m.sphere->max_steps(), m.sphere->rms_steps())
+                    : std::string(",,");
     std::string why = !x.fits ? x.reason : m.reason;
     if (m.timings.empty()) {
-      out += fmt::format("{},{},,0,,,,,,,{}\n", head, err, Csv(why));
+      out += fmt::format("{},{},,,0,,,,,,,{}\n", head, err, Csv(why));
       continue;
     }
     for (const Timing& t : m.timings) {
       out +=
-          fmt::format("{},{},{},{},{},{},{},{},{},{},{}\n", head, err, t.engine,
+          fmt::format("{},{},{},{},{},{},{},{},{},{},{},{}\n", head, err, t.engine, t.backend,
                       t.available ? 1 : 0, t.available ? fmt::format("{:.4f}", t.ms_per_mpix) : "",
                       t.available ? fmt::format("{:.4f}", t.median_ms) : "",
                       t.available ? fmt::format("{:.3f}", t.cold_ms) : "",
@@ -167,11 +216,11 @@ std::string ReportCsv(const BenchReport& r) {
 }
 
 std::string ReportTable(const BenchReport& r) {
-  std::vector<std::string> engines = {"native-glsl"};
-  for (auto e : r.options.engines) engines.push_back(std::string(engine::EngineName(e)));
-  std::string out = fmt::format("{:<34} {:>5} {:>5} {:>3} {:>8} {:>8} {:>9} {:>4}", "method", "ver",
-                                "slots", "tex", "max(8b)", "rms(8b)", "levels", "jump");
-  for (const auto& e : engines) out += fmt::format(" {:>18}", e + " ms/MP");
+  const std::vector<Column> columns = Columns(r);
+  std::string out =
+      fmt::format("{:<34} {:>5} {:>5} {:>3} {:>8} {:>8} {:>9} {:>4} {:>8} {:>8}", "method", "ver",
+                  "slots", "tex", "max(8b)", "rms(8b)", "levels", "jump", "sph max", "sph rms");
+  for (const Column& c : columns) out += fmt::format(" {:>18}", c.title + " ms/MP");
   out += "\n";
   for (const MethodResult& m : r.results) {
     const Method& x = m.method;
@@ -186,8 +235,11 @@ std::string ReportTable(const BenchReport& r) {
     line += fmt::format(" {:>8.3g} {:>8.3g} {:>4.0f}/{:<4.0f} {:>4}", m.error.max_steps(),
                         m.error.rms_steps(), m.error.levels, m.error.ideal_levels,
                         m.error.largest_step);
-    for (const auto& e : engines) {
-      const Timing* t = Find(m, e);
+    line += m.sphere
+                ? fmt::format(" {:>8.3g} {:>8.3g}", m.sphere->max_steps(), m.sphere->rms_steps())
+                : fmt::format(" {:>8} {:>8}", "-", "-");
+    for (const Column& c : columns) {
+      const Timing* t = Find(m, c.engine, c.backend);
       if (!t)
         line += fmt::format(" {:>18}", "");
       else if (!t->available)
@@ -204,16 +256,19 @@ std::string ReportTable(const BenchReport& r) {
   out += fmt::format(
       "max/rms in 8-bit steps (1/255) against x^n in double over the 256 input levels (per-pixel: "
       "every sampled n); levels = distinct 8-bit outputs / those of round(255 x^n); jump = largest "
-      "step between neighbouring inputs. Times: median of {} warm runs at {}x{}, ms per megapixel "
-      "(ratio to the exact native pass). '!' = differs from the reference.\n",
-      r.options.repeats, r.options.frame_width, r.options.frame_height);
+      "step between neighbouring inputs; sph = the same max/rms over the {} pixels of a rendered "
+      "{}x{} sphere (x = N.H as an 8-bit level, per-pixel n top to bottom; README \"ps1x "
+      "bench\"). Times: median of {} warm runs at {}x{}, ms per megapixel (ratio to the exact "
+      "native pass). '!' = differs from the reference.\n",
+      SpherePixelCount(), kSphereSide, kSphereSide, r.options.repeats, r.options.frame_width,
+      r.options.frame_height);
   // Cold compiles, apart from the medians: per engine, over the runs that compiled something
   // (a shader whose programs an earlier method already compiled, e.g. `qa` after `fit`, has none).
-  for (const auto& e : engines) {
+  for (const Column& c : columns) {
     std::vector<double> compile;
     int programs = 0;
     for (const MethodResult& m : r.results) {
-      const Timing* t = Find(m, e);
+      const Timing* t = Find(m, c.engine, c.backend);
       if (t && t->available && t->programs_compiled > 0) {
         compile.push_back(t->compile_ms);
         programs += t->programs_compiled;
@@ -223,17 +278,17 @@ std::string ReportTable(const BenchReport& r) {
       out += fmt::format(
           "Cold compile, {}: median {:.1f} ms per shader over {} cold runs ({} programs, {:.1f} ms "
           "per program on average).\n",
-          e, Median(compile), compile.size(), programs,
+          c.title, Median(compile), compile.size(), programs,
           std::accumulate(compile.begin(), compile.end(), 0.0) / programs);
   }
-  for (const MethodResult& m : r.results) {
-    const Timing* t = Find(m, "native-glsl");
-    if (m.method.family == Family::kExact && t && t->draw_ms_per_mpix)
-      out += fmt::format(
-          "The exact pass: {:.2f} ms/MP for the whole run (textures made, x uploaded, drawn, read "
-          "back: what the engines' times include), {:.2f} ms/MP for the draw alone.\n",
-          t->ms_per_mpix, *t->draw_ms_per_mpix);
-  }
+  for (const MethodResult& m : r.results)
+    for (const Timing& t : m.timings)
+      if (m.method.family == Family::kExact && t.available && t.draw_ms_per_mpix)
+        out += fmt::format(
+            "The exact pass on {}: {:.2f} ms/MP for the whole run (textures made, x uploaded, "
+            "drawn, read back: what the engines' times include), {:.2f} ms/MP for the draw "
+            "alone.\n",
+            t.backend, t.ms_per_mpix, *t.draw_ms_per_mpix);
   return out;
 }
 
@@ -251,7 +306,8 @@ std::vector<ChartPoint> ChartPoints(const BenchReport& r) {
   std::vector<ChartPoint> points;
   for (const MethodResult& m : r.results) {
     if (!m.measured) continue;
-    const Timing* t = Find(m, m.method.IsGlsl() ? "native-glsl" : engine);
+    const Timing* t = Find(m, m.method.IsGlsl() ? "native-glsl" : engine,
+                           std::string(engine::BackendName(r.options.backends.front())));
     if (!t || !t->available) continue;
     ChartPoint p;
     p.profile = m.method.profile;
@@ -322,8 +378,10 @@ std::string PlotScript(const BenchReport& r, const std::string& png_path) {
   s += "set logscale xy\nset grid\nset key top left box opaque\n";
   s += "set xlabel 'max error against x^n over the 256 levels, 8-bit steps (log)'\n";
   s += fmt::format(
-      "set ylabel 'ms per megapixel (log): {} engine at {}x{}; float passes: native GLSL'\n",
-      engine, r.options.frame_width, r.options.frame_height);
+      "set ylabel 'ms per megapixel (log): {} engine on {} at {}x{}; float passes: native "
+      "GLSL'\n",
+      engine, engine::BackendName(r.options.backends.front()), r.options.frame_width,
+      r.options.frame_height);
   s += "set title 'time against error; lines: Pareto front per profile (ps.1.x methods, "
        "labelled)'\n";
   std::string plot = "plot ";

@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <memory>
 #include <sstream>
@@ -48,9 +49,14 @@ std::string ToOptions(const BenchFlags& f, bench::BenchOptions* o) {
       return fmt::format("--engines: expected reference, multipass or fused, found '{}'", name);
     o->engines.push_back(*e);
   }
-  auto b = engine::ParseBackend(f.backend);
-  if (!b) return fmt::format("--backend: expected osmesa or egl, found '{}'", f.backend);
-  o->backend = *b;
+  o->backends.clear();
+  for (const auto& name : SplitList(f.backend)) {
+    auto b = engine::ParseBackend(name);
+    if (!b) return fmt::format("--backend: expected osmesa, egl or both, found '{}'", name);
+    if (std::find(o->backends.begin(), o->backends.end(), *b) == o->backends.end())
+      o->backends.push_back(*b);
+  }
+  if (o->backends.empty()) return "--backend: expected osmesa, egl or both, found nothing";
   if (f.quick) *o = bench::QuickOptions(*o);
   if (!f.profiles.empty()) {
     o->catalog.profiles = SplitList(f.profiles);
@@ -103,7 +109,9 @@ void RegisterBenchCommand(CLI::App& app, CliState& state) {
   cmd->add_option("--profiles", f->profiles, "Profiles (default nv2x,r200,float)");
   cmd->add_option("--m", f->ms, "Values of m for the approximation (default 1,2,4,8,16)");
   cmd->add_option("--size", f->size, "Timing frame WxH (default 512x512, quick 128x128)");
-  cmd->add_option("--backend", f->backend, "GL backend: osmesa (default) or egl");
+  cmd->add_option("--backend", f->backend,
+                  "GL backends to time on: osmesa (default), egl, or both as osmesa,egl (the first "
+                  "draws the chart)");
   cmd->add_option("--gnuplot", f->gnuplot, "gnuplot executable (default: gnuplot on PATH)");
   cmd->callback([&state, f] {
     bench::BenchOptions o;
@@ -138,8 +146,12 @@ void RegisterBenchCommand(CLI::App& app, CliState& state) {
       fmt::print("{}\n", bench::ReportJson(report).dump(2));
       return;
     }
-    fmt::print("ps1x bench {} ({}; {}; {:.1f} s)\n", report.date,
-               report.renderer.empty() ? "no GL" : report.renderer, report.cpu, report.seconds);
+    std::string backends;
+    for (auto b : report.options.backends)
+      backends += (backends.empty() ? "" : ",") + std::string(engine::BackendName(b));
+    fmt::print("ps1x bench {} ({} via {}; {}; {:.1f} s)\n", report.date,
+               report.renderer.empty() ? "no GL" : report.renderer, backends, report.cpu,
+               report.seconds);
     fmt::print("{}", bench::ReportTable(report));
   });
 }
