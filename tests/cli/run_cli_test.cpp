@@ -1,6 +1,7 @@
 // End-to-end `ps1x run` (issue 3): tiny shaders written here, run through the built binary, and
 // the -o image, --json summary and --trace checked against values derived by hand in each test
 // from the contract (docs/arithmetic.md "Inputs", the 8-bit target rule in README "ps1x run").
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -368,6 +369,75 @@ TEST_F(RunCli, Dump_WritesManifestAndRefusesExistingDir) {
   r = Run({shader, "--size", "4x4", "--dump", dir, "--force", "--texture", "0=ramp"});
   EXPECT_EQ(r.rc, 0) << r.err;
 }
+
+// Issue 4 "Done when": `ps1x run --engine multipass|fused --dump DIR` on every fixture shader,
+// on OSMesa and on EGL surfaceless (one test per backend). Every stage stays comparable with the
+// reference's own dump: the same stages, registers, per-channel min/max and clip/saturate counts
+// (multipass), and the same final 8-bit image bytes (both GL engines), with all four stages bound
+// to ramps. One instance per backend, so that CTest runs them side by side.
+class RunCliBackend : public RunCli, public ::testing::WithParamInterface<const char*> {};
+
+TEST_P(RunCliBackend, EveryFixture_DumpOnBothGlEngines_MatchesTheReference) {
+  const std::string backend = GetParam();
+  const fs::path root = fs::path(std::getenv("PS1X_SOURCE_DIR")) / "fixtures" / "shaders";
+  std::vector<fs::path> shaders;
+  for (const auto& dir : {root, root / "generated"})
+    for (const auto& e : fs::directory_iterator(dir))
+      if (e.path().extension() == ".psh") shaders.push_back(e.path());
+  std::sort(shaders.begin(), shaders.end());
+  ASSERT_GT(shaders.size(), 30u);
+  const std::vector<std::string> common = {"--size",    "11x7",   "--texture", "0=ramp",
+                                           "--texture", "1=ramp", "--texture", "2=checker:3",
+                                           "--texture", "3=ramp"};
+  // What a stage of a manifest says, without its times and file names.
+  auto stages = [](const json& m) {
+    json out = json::array();
+    for (const json& st : m["stages"]) {
+      json regs = json::array();
+      for (const json& r : st["registers"])
+        regs.push_back({r["register"], r.value("min", json()), r.value("max", json())});
+      out.push_back({st.value("stage", -1), st.value("text", json()), regs,
+                     st.value("clipped", json()), st.value("saturated", json())});
+    }
+    return out;
+  };
+  int runs = 0;
+  for (const fs::path& shader : shaders) {
+    SCOPED_TRACE(shader.filename().string());
+    std::vector<std::string> args = {shader.string()};
+    args.insert(args.end(), common.begin(), common.end());
+    const std::string ref_dir = Path("ref_" + shader.stem().string());
+    auto with = [&](std::vector<std::string> extra) {
+      std::vector<std::string> a = args;
+      a.insert(a.end(), extra.begin(), extra.end());
+      return a;
+    };
+    Result ref = Run(with({"--dump", ref_dir, "-o", ref_dir + ".png"}));
+    ASSERT_EQ(ref.rc, 0) << ref.err;
+    const json ref_manifest = json::parse(Slurp(fs::path(ref_dir) / "manifest.json"));
+    const std::string ref_png = Slurp(ref_dir + ".png");
+    for (const char* engine : {"multipass", "fused"}) {
+      const std::string dir =
+          Path(fmt::format("{}_{}_{}", shader.stem().string(), engine, backend));
+      Result r =
+          Run(with({"--engine", engine, "--backend", backend, "--dump", dir, "-o", dir + ".png"}));
+      ASSERT_EQ(r.rc, 0) << engine << " on " << backend << ": " << r.err;
+      ++runs;
+      const json m = json::parse(Slurp(fs::path(dir) / "manifest.json"));
+      EXPECT_TRUE(fs::exists(fs::path(dir) / "contact_sheet.png")) << dir;
+      EXPECT_EQ(Slurp(dir + ".png"), ref_png) << engine << " on " << backend;
+      if (std::string(engine) == "multipass")
+        EXPECT_EQ(stages(m), stages(ref_manifest)) << engine << " on " << backend;
+      else
+        EXPECT_TRUE(fs::exists(fs::path(dir) / "fused.frag")) << dir;
+      EXPECT_EQ(m["final"]["min"], ref_manifest["final"]["min"]) << engine << " on " << backend;
+      EXPECT_EQ(m["final"]["max"], ref_manifest["final"]["max"]) << engine << " on " << backend;
+    }
+  }
+  EXPECT_EQ(runs, static_cast<int>(shaders.size()) * 2);
+}
+INSTANTIATE_TEST_SUITE_P(Backends, RunCliBackend, ::testing::Values("osmesa", "egl"),
+                         [](const auto& p) { return std::string(p.param); });
 
 }  // namespace
 }  // namespace ps1x
