@@ -257,8 +257,9 @@ std::string ReportTable(const BenchReport& r) {
       "max/rms in 8-bit steps (1/255) against x^n in double over the 256 input levels (per-pixel: "
       "every sampled n); levels = distinct 8-bit outputs / those of round(255 x^n); jump = largest "
       "step between neighbouring inputs; sph = the same max/rms over the {} pixels of a rendered "
-      "{}x{} sphere (x = N.H as an 8-bit level, per-pixel n top to bottom; README \"ps1x "
-      "bench\"). Times: median of {} warm runs at {}x{}, ms per megapixel (ratio to the exact "
+      "{}x{} sphere (x = N.H as an 8-bit level, per-pixel n top to bottom; README \"Speed "
+      "against error\"). Times: median of {} warm runs at {}x{}, ms per megapixel (ratio to the "
+      "exact "
       "native pass). '!' = differs from the reference.\n",
       SpherePixelCount(), kSphereSide, kSphereSide, r.options.repeats, r.options.frame_width,
       r.options.frame_height);

@@ -8,6 +8,7 @@
 #include <cstdlib>
 
 #include "codegen/names.h"
+#include "validate/channels.h"
 
 namespace ps1x::codegen {
 
@@ -102,8 +103,7 @@ int64_t NarrowBound(const Instruction& ins, int version, const Profile& profile)
   const OpRow* row = FindOp(ins.op);
   if (!row || profile.IsFloat()) return -1;
   // The co-issued rgb cnd of ps.1.1-1.3 is a mov of src1 (EmitArithmeticInstruction).
-  const bool cnd_src1 =
-      ins.op == Opcode::kCnd && version < 14 && ins.coissue && ins.dst && ins.dst->mask != kMaskA;
+  const bool cnd_src1 = validate::CndReturnsSrc1(ins, version);
   Bounds b{};
   const size_t first = cnd_src1 ? 1 : 0;
   for (size_t i = first; i < ins.srcs.size() && i - first < b.size(); ++i)
@@ -130,7 +130,9 @@ void EmitArithmeticInstruction(GlslWriter* w, const Instruction& ins, int versio
   w->Comment(ins.text);
   w->Open("");
   const size_t n = std::min<size_t>(ins.srcs.size(), 3);
-  for (size_t i = 0; i < n; ++i) {
+  // A co-issued rgb cnd of ps.1.1-1.3 returns src1: its condition is not read (nor bound).
+  const bool cnd_src1 = validate::CndReturnsSrc1(ins, version);
+  for (size_t i = cnd_src1 ? 1 : 0; i < n; ++i) {
     const Source& src = ins.srcs[i];
     // ps.1.1-1.3 cnd tests r0.a for every component (ps1x-reference.md 4): replicate it.
     const bool cnd_alpha = ins.op == Opcode::kCnd && version < 14 && i == 0;
@@ -142,10 +144,6 @@ void EmitArithmeticInstruction(GlslWriter* w, const Instruction& ins, int versio
       w->Line("vec4 s{} = ps_fsource({}{}, {});", i, RegisterName(src.reg), swizzle,
               ModifierArgs(src.mods));
   }
-  // ps1x-reference.md 11.1: a co-issued rgb cnd of ps.1.1-1.3 returns src1 whatever the
-  // condition (the reference's choice, docs/arithmetic.md "Values the spec leaves undefined").
-  const bool cnd_src1 =
-      ins.op == Opcode::kCnd && version < 14 && ins.coissue && ins.dst->mask != kMaskA;
   const char* helper = cnd_src1 ? "mov" : OpHelper(ins.op);
   std::string args;
   const size_t first = cnd_src1 ? 1 : 0, last = cnd_src1 ? 2 : n;

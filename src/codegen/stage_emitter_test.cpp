@@ -46,6 +46,7 @@ std::optional<Checked> Check(const std::string& text, const Profile& profile) {
 }
 
 // Arithmetic-only shaders that touch every op, modifier, shift, mask and the co-issue rules.
+// Every instruction has a channel that reaches r0, so none is pruned away (validate/plan.h).
 constexpr const char* kPs11 = R"(ps.1.1
 def c0, 0.75, -0.5, 0.25, 1.0
 def c1, 0.1, 0.9, -1.0, 0.5
@@ -58,8 +59,8 @@ dp3_x4 r1.rgb, r0_bx2, v1_bx2
 sub_d2 r0, r1, v0_bias
 mul r1.a, r0.a, c1.a
 +cnd r1.rgb, r0.a, v0, c1
-cnd r0.rgb, r0.a, r1, v1
-+add r0.a, r1.b, -v0.a
+cnd r0.rgb, r0.a, r1, r0
++add r0.a, r1.a, -v0.a
 )";
 
 constexpr const char* kPs14 = R"(ps.1.4
@@ -170,7 +171,7 @@ class MiniMultipass {
     for (size_t i = 0; i <= s.io.outputs.size(); ++i) outs.push_back(m_h->Texture(m_w, m_hgt));
     for (auto& o : outs) pass.outputs.push_back(o.get());
     if (!m_h->runner->Run(pass, &why)) {
-      ADD_FAILURE() << why;
+      ADD_FAILURE() << why << "\n" << s.fragment;
       return false;
     }
     *flags = outs.back()->Read();
@@ -232,12 +233,14 @@ int64_t CompareWithReference(GlHarness& h, const char* text, const Profile& prof
     constants[ins.dst->reg.index] = k;
   }
 
+  // The engines run the program with its masks narrowed to the live channels (plan.h).
+  const Program live = LiveProgram(checked->program, checked->plan);
   size_t ref_stage = 0;
   for (const Stage& stage : checked->plan.stages) {
     if (!stage.live) continue;
     std::map<int, std::vector<glm::vec4>> written;
     std::vector<glm::vec4> flags;
-    if (!engine.Run(checked->program, stage, constants, &written, &flags)) return compared;
+    if (!engine.Run(live, stage, constants, &written, &flags)) return compared;
     if (ref_stage >= ref.result.stages.size()) {
       ADD_FAILURE() << "the reference ran fewer stages";
       return compared;

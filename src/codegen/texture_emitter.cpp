@@ -7,6 +7,7 @@
 
 #include "codegen/instruction_emitter.h"
 #include "codegen/names.h"
+#include "validate/channels.h"
 
 namespace ps1x::codegen {
 
@@ -129,7 +130,10 @@ void CollectInstructionIo(const Program& program, int index, InstructionIo* io) 
     AddUnique(r.file == RegFile::kConst ? &io->constants : &io->registers, r);
   };
   if (IsArithmeticOpcode(ins.op)) {
-    for (size_t s = 0; s < std::min<size_t>(ins.srcs.size(), 3); ++s) add_register(ins.srcs[s].reg);
+    // A cnd that returns src1 does not read its condition (validate/channels.h).
+    for (size_t s = validate::CndReturnsSrc1(ins, version) ? 1 : 0;
+         s < std::min<size_t>(ins.srcs.size(), 3); ++s)
+      add_register(ins.srcs[s].reg);
     if (ins.op == Opcode::kBem && ins.dst) AddUnique(&io->bem, ins.dst->reg.index);
     return;
   }

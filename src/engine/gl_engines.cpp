@@ -439,8 +439,13 @@ size_t GlEngines::CachedPrograms() const {
   return m_state && m_state->cache ? m_state->cache->size() : 0;
 }
 
-std::optional<RunOutput> GlEngines::Run(EngineKind engine, const RunRequest& r,
+std::optional<RunOutput> GlEngines::Run(EngineKind engine, const RunRequest& request,
                                         std::string* reason) {
+  // Only the channels used, as the reference runs it (validate/plan.h LiveProgram).
+  const Program live = LiveProgram(*request.program, *request.plan);
+  RunRequest live_request = request;
+  live_request.program = &live;
+  const RunRequest& r = live_request;
   if (!m_state) {
     auto state = std::make_unique<State>();
     const gl::Backend backend =

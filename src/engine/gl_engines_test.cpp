@@ -516,8 +516,7 @@ TEST(GlEngines, OsMesaAndEgl_IdenticalBytes) {
   EXPECT_GT(compared, 8);
 }
 
-// ---- Program cache (design.md decision 5): a second run compiles nothing; identical stages
-// share one program.
+// ---- Warnings: the GL engines report what the reference reports.
 TEST(GlEngines, AlphaReadAfterPhase_WarnsX001OnEveryEngine_AndReadsZero) {
   Session session(TestBackend());
   // ps1x-reference.md 2.5: r0.a is lost at `phase`; `mov r0, r0` in phase 2 reads it (X001, line
@@ -543,6 +542,8 @@ TEST(GlEngines, AlphaReadAfterPhase_WarnsX001OnEveryEngine_AndReadsZero) {
   }
 }
 
+// ---- Program cache (design.md decision 5): a second run compiles nothing; identical stages
+// share one program.
 TEST(GlEngines, ProgramCache_IdenticalStagesCompileOnce_SecondRunCompilesNothing) {
   Session session(TestBackend());
   // Three identical mul_x4 stages (pow_m8.psh's squarings): one program for the three.

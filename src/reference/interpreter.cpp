@@ -28,6 +28,7 @@
 #include "reference/arith.h"
 #include "reference/fixed_point.h"
 #include "reference/sampling.h"
+#include "validate/channels.h"
 
 namespace ps1x {
 
@@ -214,8 +215,7 @@ Pending Interpreter::RunArith(const Instruction& ins, const PixelState& px,
   // ps1x-reference.md 4 cnd: 1.1-1.3 test r0.a for every component; 11.1: the co-issued rgb
   // cnd of 1.1-1.3 returns src1 whatever the condition (Wine's behaviour).
   const int cnd_component = m_version < 14 ? 3 : -1;
-  const bool cnd_src1 =
-      ins.op == Opcode::kCnd && m_version < 14 && ins.coissue && ins.dst->mask != kMaskA;
+  const bool cnd_src1 = validate::CndReturnsSrc1(ins, m_version);
   std::array<Vec4d, 3> raw{};
   std::array<Vec4d, 3> modified{};
   ref::ArithArgs<Exact> ex;
@@ -812,7 +812,8 @@ int RegisterToUnorm8(double value, const Profile& profile) {
 
 ReferenceOutput RunReference(const Program& program, const Plan& plan, const Profile& profile,
                              const ShaderInputs& inputs, const ReferenceOptions& options) {
-  return Interpreter(program, plan, profile, inputs, options).Run();
+  const Program live = LiveProgram(program, plan);  // only the channels used (plan.h)
+  return Interpreter(live, plan, profile, inputs, options).Run();
 }
 
 }  // namespace ps1x

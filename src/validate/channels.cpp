@@ -59,6 +59,11 @@ int ChannelCount(uint8_t mask) {
   return n;
 }
 
+bool CndReturnsSrc1(const Instruction& ins, int version) {
+  return ins.op == Opcode::kCnd && version < 14 && ins.coissue && ins.dst &&
+         ins.dst->mask != kMaskA;
+}
+
 uint8_t SourceChannels(const Instruction& ins, size_t i, int version) {
   const Source& s = ins.srcs[i];
   const OpcodeInfo& info = Info(ins.op);

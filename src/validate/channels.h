@@ -30,6 +30,12 @@ std::vector<Operand> RegisterReads(const Instruction& ins, int version);
 // register (their effects are the pixel kill and depth).
 std::optional<Operand> RegisterWrite(const Instruction& ins, int version);
 
+// ps1x-reference.md 11.1: the co-issued rgb cnd of ps.1.1-1.3 returns src1 whatever its
+// condition (Wine's behaviour; docs/arithmetic.md "Values the spec leaves undefined"), so it
+// consumes nothing of src0. The one statement of the rule: the reference, the emitters and the
+// plan ask here.
+bool CndReturnsSrc1(const Instruction& ins, int version);
+
 // A texkill, texdepth or texm3x2depth: effects outside the registers, so always live.
 bool HasSideEffect(Opcode op);
 

@@ -47,8 +47,17 @@ bool Tracked(const Register& r, int version) {
   return r.file == RegFile::kTemp || (r.file == RegFile::kTexture && version < 14);
 }
 
+// The instruction as a live stage runs it: an arithmetic destination narrowed to `mask`.
+Instruction Narrowed(Instruction ins, uint8_t mask) {
+  if (Info(ins.op).kind == OpKind::kArith && ins.dst) ins.dst->mask = mask;
+  return ins;
+}
+
 void AddInstruction(Stage* st, const Instruction& ins, int version) {
-  for (const auto& op : RegisterReads(ins, version)) Merge(&st->reads, op.reg, op.channels);
+  for (const auto& op : RegisterReads(ins, version))
+    // The condition of a cnd that returns src1 is not consumed (the validator still checks it).
+    if (!(op.src_index == 0 && validate::CndReturnsSrc1(ins, version)))
+      Merge(&st->reads, op.reg, op.channels);
   if (version < 14 && IsMatrixFinal(ins.op) && ins.dst) {
     // The pads' dot products (see plan.h).
     int rows = (ins.op == Opcode::kTexm3x2tex || ins.op == Opcode::kTexm3x2depth) ? 1 : 2;
@@ -124,31 +133,76 @@ Plan MakePlan(const Program& p) {
       for (auto& ch : live[0]) ch &= static_cast<uint8_t>(~kMaskA);
       current_phase = 1;
     }
+    auto slot = [&](const Register& r) -> uint8_t& {
+      return live[r.file == RegFile::kTemp ? 0 : 1][static_cast<size_t>(r.index)];
+    };
     bool needed = false;
     for (int idx : st.instructions)
       needed = needed || validate::HasSideEffect(p.instructions[idx].op);
     for (const auto& w : st.writes)
-      if (Tracked(w.reg, version))
-        needed = needed || (live[w.reg.file == RegFile::kTemp ? 0 : 1][w.reg.index] & w.channels);
+      if (Tracked(w.reg, version)) needed = needed || (slot(w.reg) & w.channels);
     st.live = needed;
     if (!needed) continue;
+    // The channels each instruction must write: those read after the stage. A pair reads
+    // before it writes, so both halves see the same live-after set.
+    std::vector<int> kept;
+    std::vector<uint8_t> masks;
+    for (int idx : st.instructions) {
+      const Instruction& ins = p.instructions[static_cast<size_t>(idx)];
+      const auto w = RegisterWrite(ins, version);
+      uint8_t mask = w ? w->channels : 0;
+      const bool arith = Info(ins.op).kind == OpKind::kArith;
+      if (arith && w && Tracked(w->reg, version)) {
+        mask &= slot(w->reg);
+        if (mask == 0) continue;  // nothing it writes is read: the dead half of a pair
+      }
+      kept.push_back(idx);
+      masks.push_back(mask);
+    }
+    // Every channel a write covers is dead before it, narrowed or not.
     for (const auto& w : st.writes)
-      if (Tracked(w.reg, version))
-        live[w.reg.file == RegFile::kTemp ? 0 : 1][w.reg.index] &=
-            static_cast<uint8_t>(~w.channels);
+      if (Tracked(w.reg, version)) slot(w.reg) &= static_cast<uint8_t>(~w.channels);
+    st.instructions = kept;
+    st.masks = masks;
+    st.reads.clear();
+    st.writes.clear();
+    for (size_t k = 0; k < kept.size(); ++k)
+      AddInstruction(&st, Narrowed(p.instructions[static_cast<size_t>(kept[k])], masks[k]),
+                     version);
     for (const auto& r : st.reads)
-      if (Tracked(r.reg, version))
-        live[r.reg.file == RegFile::kTemp ? 0 : 1][r.reg.index] |= r.channels;
+      if (Tracked(r.reg, version)) slot(r.reg) |= r.channels;
   }
-  for (const Stage& st : plan.stages)
-    if (st.live)
-      for (int idx : st.instructions) AddInputs(&plan, p.instructions[idx], version);
+  for (Stage& st : plan.stages) {
+    if (!st.live) {  // not run; its masks say what it would write
+      for (int idx : st.instructions) {
+        const auto w = RegisterWrite(p.instructions[static_cast<size_t>(idx)], version);
+        st.masks.push_back(w ? w->channels : 0);
+      }
+      continue;
+    }
+    for (size_t k = 0; k < st.instructions.size(); ++k)
+      AddInputs(&plan,
+                Narrowed(p.instructions[static_cast<size_t>(st.instructions[k])], st.masks[k]),
+                version);
+  }
   std::sort(plan.samplers.begin(), plan.samplers.end());
   std::sort(plan.inputs.begin(), plan.inputs.end(), [](const RegisterUse& a, const RegisterUse& b) {
     return std::make_pair(static_cast<int>(a.reg.file), a.reg.index) <
            std::make_pair(static_cast<int>(b.reg.file), b.reg.index);
   });
   return plan;
+}
+
+Program LiveProgram(const Program& p, const Plan& plan) {
+  Program out = p;
+  for (const Stage& st : plan.stages) {
+    if (!st.live) continue;
+    for (size_t k = 0; k < st.instructions.size() && k < st.masks.size(); ++k) {
+      Instruction& ins = out.instructions[static_cast<size_t>(st.instructions[k])];
+      ins = Narrowed(ins, st.masks[k]);
+    }
+  }
+  return out;
 }
 
 }  // namespace ps1x

@@ -29,6 +29,12 @@ struct Stage {
   std::vector<RegisterUse> reads;   // registers (and channels) read, merged per register
   std::vector<RegisterUse> writes;  // registers (and channels) written
   bool live = true;                 // false: nothing it writes is ever used
+  // Live stages model only the channels used (design.md decision 4): an arithmetic instruction
+  // writes, counts and dumps only the channels of its destination that a later stage reads (or
+  // r0's at the end); the half of a pair none of whose channels is read is dropped from
+  // `instructions`, and `reads`/`writes` are those of what remains. One mask per entry of
+  // `instructions`: the channels it writes (texture instructions keep all theirs).
+  std::vector<uint8_t> masks;
 };
 
 struct Plan {
@@ -41,5 +47,9 @@ struct Plan {
 
 // Expects a validated program (the validator's diagnostics were error-free).
 Plan MakePlan(const Program& p);
+
+// The program as the engines run it: every instruction of a live stage with its destination
+// mask narrowed to Stage::masks. Texts and locations are unchanged.
+Program LiveProgram(const Program& p, const Plan& plan);
 
 }  // namespace ps1x

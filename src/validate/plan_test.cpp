@@ -75,6 +75,48 @@ TEST(Plan, OnlyTheChannelsReadKeepAStageAlive) {
   EXPECT_EQ(Channels(plan.stages[2].reads, R(1)), kMaskRgb);
 }
 
+TEST(Plan, LiveStageWritesOnlyTheChannelsReadLater) {
+  // The Phong shader's start: dp3_sat r1 writes rgba, but mul r1.rgb overwrites rgb before any
+  // read, so only r1.a (the power chain's input) is written; dp3 still reads rgb of t0 and v1.
+  const std::string text =
+      "ps.1.1\ntex t0\ntex t2\ndp3_sat r1, t0_bx2, v1_bx2\nmul r1.rgb, t2, v0\nmul r0, r1, r1.a\n";
+  Plan plan = PlanOf(text);
+  ASSERT_EQ(plan.stages.size(), 5u);
+  EXPECT_EQ(plan.stages[2].masks, std::vector<uint8_t>{kMaskA});
+  EXPECT_EQ(Channels(plan.stages[2].writes, R(1)), kMaskA);
+  EXPECT_EQ(Channels(plan.stages[2].reads, T(0)), kMaskRgb);
+  EXPECT_EQ(Channels(plan.stages[2].reads, V(1)), kMaskRgb);
+  EXPECT_EQ(plan.stages[3].masks, std::vector<uint8_t>{kMaskRgb});  // read by mul r0 (rgb)
+  EXPECT_EQ(plan.stages[4].masks, std::vector<uint8_t>{kMaskAll});  // r0 is the output
+  // The engines run LiveProgram: the masks narrowed, the text as written.
+  const Program p = MustParse(text);
+  const Program live = LiveProgram(p, MakePlan(p));
+  EXPECT_EQ(live.instructions[2].dst->mask, kMaskA);
+  EXPECT_EQ(live.instructions[2].text, p.instructions[2].text);
+  EXPECT_EQ(live.instructions[3].dst->mask, kMaskRgb);
+}
+
+TEST(Plan, PairHalfWhoseChannelsAreNeverRead_IsDropped) {
+  // mov r1.a, v0 is overwritten by mov r1.a, v1 before any read: the pair runs its rgb half
+  // only, and reads only what that half reads (v0.rgb, v1.rgb).
+  Plan plan = PlanOf("ps.1.1\nmul r1.rgb, v0, v1\n+mov r1.a, v0\nmov r1.a, v1\nmul r0, r1, r1\n");
+  ASSERT_EQ(plan.stages.size(), 3u);
+  EXPECT_EQ(Liveness(plan), (std::vector<bool>{true, true, true}));
+  EXPECT_EQ(plan.stages[0].instructions, std::vector<int>{0});
+  EXPECT_EQ(plan.stages[0].masks, std::vector<uint8_t>{kMaskRgb});
+  EXPECT_EQ(Channels(plan.stages[0].reads, V(0)), kMaskRgb);
+  EXPECT_EQ(Channels(plan.stages[0].writes, R(1)), kMaskRgb);
+}
+
+TEST(Plan, CoissuedRgbCndReturnsSrc1_ItsConditionIsNotRead) {
+  // ps1x-reference.md 11.1: the co-issued rgb cnd of 1.1 returns src1, so r0.a written by the
+  // first mov is never consumed and that stage is dead.
+  Plan plan = PlanOf("ps.1.1\nmov r0.a, v1\nmov r1.a, v0\n+cnd r1.rgb, r0.a, v0, v1\nmov r0, r1\n");
+  ASSERT_EQ(plan.stages.size(), 3u);
+  EXPECT_EQ(Liveness(plan), (std::vector<bool>{false, true, true}));
+  EXPECT_EQ(Channels(plan.stages[1].reads, R(0)), 0);
+}
+
 TEST(Plan, TexkillIsASideEffect_AlwaysLive) {
   EXPECT_EQ(Liveness(PlanOf("ps.1.1\ntexkill t0\nmov r0, v0\n")), (std::vector<bool>{true, true}));
 }
