@@ -18,6 +18,12 @@ bool SameInstruction(const Instruction& a, const Instruction& b) {
 }
 }  // namespace
 
+size_t PhaseBoundary(const Program& p) {
+  for (size_t i = 0; i < p.instructions.size(); ++i)
+    if (p.instructions[i].op == Opcode::kPhase) return i;
+  return p.instructions.size();
+}
+
 bool SameIr(const Program& a, const Program& b) {
   if (!(a.version == b.version) || a.instructions.size() != b.instructions.size()) return false;
   for (size_t i = 0; i < a.instructions.size(); ++i)

@@ -101,6 +101,10 @@ struct Program {
   std::vector<Instruction> instructions;  // in source order, def and phase included
 };
 
+// The index of ps.1.4's `phase` marker in `instructions`, or instructions.size() when there is
+// none (ps1x-reference.md 2.5).
+size_t PhaseBoundary(const Program& p);
+
 // IR equality ignoring locations and source text (for round-trip tests).
 bool SameIr(const Program& a, const Program& b);
 

@@ -20,12 +20,6 @@ void AddUnique(std::vector<T>* list, const T& value) {
 }
 
 // The index of the `phase` marker, or the instruction count.
-size_t PhaseBoundary(const Program& program) {
-  for (size_t i = 0; i < program.instructions.size(); ++i)
-    if (program.instructions[i].op == Opcode::kPhase) return i;
-  return program.instructions.size();
-}
-
 }  // namespace
 
 bool EmitFused(const Program& program, const Plan& plan, const Profile& profile, FusedShader* out,

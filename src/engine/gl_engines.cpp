@@ -30,12 +30,6 @@ int Key(const Register& r) {
   return static_cast<int>(r.file) * 16 + r.index;
 }
 
-size_t PhaseBoundary(const Program& program) {
-  for (size_t i = 0; i < program.instructions.size(); ++i)
-    if (program.instructions[i].op == Opcode::kPhase) return i;
-  return program.instructions.size();
-}
-
 // The inputs of one run, converted once on the CPU with the reference's functions
 // (docs/arithmetic.md "Inputs"; src/reference/interpreter.cpp LoadConstants and InitPixel).
 struct CpuInputs {

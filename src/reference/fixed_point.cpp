@@ -98,8 +98,9 @@ int64_t ColorLevels(const Profile& profile) {
 }
 // ps1x-reference.md 2.2: v# is saturated on input and iterated at low precision.
 int64_t ColorLevel(float v, int64_t levels) {
-  double saturated = std::isnan(v) ? 0.0 : std::clamp(static_cast<double>(v), 0.0, 1.0);
-  // floor of a value >= 0.5: truncation (no libm call; ColorTable runs per pixel).
+  // Saturated without branches to libm: NaN and negatives fail `v >= 0` and read as 0.
+  const double saturated = v >= 0.0f ? (v <= 1.0f ? static_cast<double>(v) : 1.0) : 0.0;
+  // floor of a value >= 0.5: truncation (ColorTable::Convert runs this per pixel).
   return static_cast<int64_t>(saturated * static_cast<double>(levels) + 0.5);
 }
 double LevelValue(int64_t q, int64_t levels, const Profile& profile) {
@@ -122,13 +123,8 @@ ColorTable::ColorTable(const Profile& profile) : m_levels(ColorLevels(profile)) 
 }
 
 void ColorTable::Convert(const float* in, size_t n, float* out) const {
-  const double levels = static_cast<double>(m_levels);
-  for (size_t i = 0; i < n; ++i) {
-    const float v = in[i];
-    // ColorLevel without branches to libm: NaN and negatives fail `v >= 0` and give level 0.
-    const double s = v >= 0.0f ? (v <= 1.0f ? static_cast<double>(v) : 1.0) : 0.0;
-    out[i] = m_floats[static_cast<size_t>(static_cast<int64_t>(s * levels + 0.5))];
-  }
+  for (size_t i = 0; i < n; ++i)
+    out[i] = m_floats[static_cast<size_t>(ColorLevel(in[i], m_levels))];
 }
 
 double ColorTable::operator()(float v) const {

@@ -112,7 +112,6 @@ class Interpreter {
  private:
   // ---- setup
   void LoadConstants();
-  size_t PhaseBoundary() const;
 
   // ---- per pixel
   void InitPixel(int x, int y, PixelState* px) const;
@@ -157,12 +156,6 @@ void Interpreter::LoadConstants() {
     if (m_inputs.constant_set[i]) values[i] = m_inputs.constants[i];
     for (int c = 0; c < 4; ++c) m_constants[i][c] = ref::ConstantValue(values[i][c], m_profile);
   }
-}
-
-size_t Interpreter::PhaseBoundary() const {
-  for (size_t i = 0; i < m_program.instructions.size(); ++i)
-    if (m_program.instructions[i].op == Opcode::kPhase) return i;
-  return m_program.instructions.size();
 }
 
 void Interpreter::InitPixel(int x, int y, PixelState* px) const {
@@ -642,7 +635,7 @@ ReferenceOutput Interpreter::Run() {
   CheckPhaseAlpha(m_program, &output.diagnostics);
 
   // Live stages in order, each with its stage-result slot and images of the registers written.
-  const size_t boundary = PhaseBoundary();
+  const size_t boundary = PhaseBoundary(m_program);
   std::vector<const Stage*> live;
   for (const auto& st : m_plan.stages) {
     if (!st.live) continue;
@@ -762,10 +755,7 @@ ReferenceOutput Interpreter::Run() {
 }  // namespace
 
 void CheckPhaseAlpha(const Program& program, Diagnostics* diags) {
-  size_t boundary = program.instructions.size();
-  for (size_t i = 0; i < program.instructions.size() && boundary == program.instructions.size();
-       ++i)
-    if (program.instructions[i].op == Opcode::kPhase) boundary = i;
+  const size_t boundary = PhaseBoundary(program);
   if (boundary == program.instructions.size()) return;
   std::array<bool, kMaxTemps> alpha_lost;
   alpha_lost.fill(true);
