@@ -232,15 +232,17 @@ void RunPs1xMethod(const BenchOptions& o, const std::vector<BackendSession>& ses
     *done += steps - 1;
     return;
   }
+  // r0.r (a count, or a real under `float`) at input level k of exponent row `row`.
+  auto sample = [&](double c, int k, int row, int group) {
+    return Sample{p.profile->IsFloat() ? c : c / p.profile->grid_denominator,
+                  std::pow(k / 255.0, m.ns[static_cast<size_t>(row)]),
+                  RegisterToUnorm8(c, *p.profile), group};
+  };
   std::vector<Sample> samples;
   const auto& vals = oracle->result.r0.values;
   for (int row = 0; row < rows; ++row)
-    for (int k = 0; k < kSweepLevels; ++k) {
-      double c = vals[static_cast<size_t>(row * kSweepLevels + k)].r;
-      double real = p.profile->IsFloat() ? c : c / p.profile->grid_denominator;
-      samples.push_back({real, std::pow(k / 255.0, m.ns[static_cast<size_t>(row)]),
-                         RegisterToUnorm8(c, *p.profile), row});
-    }
+    for (int k = 0; k < kSweepLevels; ++k)
+      samples.push_back(sample(vals[static_cast<size_t>(row * kSweepLevels + k)].r, k, row, row));
   r->error = MeasureError(samples);
   r->measured = true;
   r->error_source = "reference";
@@ -254,14 +256,9 @@ void RunPs1xMethod(const BenchOptions& o, const std::vector<BackendSession>& ses
   if (auto shown = session->Run(engine::EngineKind::kReference, sreq, &why)) {
     std::vector<Sample> on_sphere;
     const auto& sv = shown->result.r0.values;
-    for (size_t i = 0; i < sphere.size(); ++i) {
-      if (!sphere[i].covered) continue;
-      const double c = sv[i].r;
-      on_sphere.push_back(
-          {p.profile->IsFloat() ? c : c / p.profile->grid_denominator,
-           std::pow(sphere[i].level / 255.0, m.ns[static_cast<size_t>(sphere[i].row)]),
-           RegisterToUnorm8(c, *p.profile), 0});
-    }
+    for (size_t i = 0; i < sphere.size(); ++i)
+      if (sphere[i].covered)
+        on_sphere.push_back(sample(sv[i].r, sphere[i].level, sphere[i].row, 0));
     r->sphere = MeasureImageError(on_sphere);
     r->sphere_source = "reference";
   }
