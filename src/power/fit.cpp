@@ -4,6 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
+#include <mutex>
+#include <utility>
 #include <vector>
 
 namespace ps1x::power {
@@ -105,7 +108,9 @@ long double Approximation(long double x, long double a, int m) {
   return y;
 }
 
-FitOutcome Fit(double n, int m) {
+namespace {
+
+FitOutcome ComputeFit(double n, int m) {
   FitOutcome out;
   if (!std::isfinite(n) || n <= 0 || n > kMaxExponent) {
     out.diagnostics.push_back(Error(
@@ -179,6 +184,31 @@ FitOutcome Fit(double n, int m) {
   fit.max_error = static_cast<double>(std::max(left, right));
   fit.iterations = it;
   out.fit = fit;
+  return out;
+}
+
+}  // namespace
+
+// A fit costs tens of thousands of long-double powers, and its callers ask for the same (n, m)
+// again and again (MaxN's root search per chain, each object of a scene, each texel value): the
+// outcome is a pure function of (n, m), so it is computed once per distinct pair per process.
+// The memo is bounded (root searches over n make many one-off values) and computed outside the
+// lock, so concurrent callers do not wait on each other's fits.
+FitOutcome Fit(double n, int m) {
+  constexpr size_t kMaxMemo = 1 << 16;
+  if (!std::isfinite(n)) return ComputeFit(n, m);  // NaN is no map key; refused at once anyway
+  static std::mutex mutex;
+  static std::map<std::pair<double, int>, FitOutcome> memo;
+  const auto key = std::make_pair(n, m);
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    auto it = memo.find(key);
+    if (it != memo.end()) return it->second;
+  }
+  FitOutcome out = ComputeFit(n, m);
+  std::lock_guard<std::mutex> lock(mutex);
+  if (memo.size() >= kMaxMemo) memo.clear();
+  memo.emplace(key, out);
   return out;
 }
 
