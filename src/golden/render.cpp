@@ -195,6 +195,10 @@ std::optional<CaseRender> RenderSceneCase(const GoldenCase& c, engine::EngineKin
     return std::nullopt;
   }
   const scene::SceneJobs& jobs = sr->jobs;
+  // Jobs run over their objects' rectangles; goldens hold whole frames.
+  std::vector<RunResult> framed;
+  for (size_t j = 0; j < jobs.jobs.size(); ++j)
+    framed.push_back(scene::InFrame(jobs, jobs.jobs[j], sr->outputs[j].result));
   CaseRender r;
   r.exact = NewImage(jobs.width, jobs.height);
   r.unorm8 = NewImage(jobs.width, jobs.height);
@@ -211,7 +215,7 @@ std::optional<CaseRender> RenderSceneCase(const GoldenCase& c, engine::EngineKin
     for (size_t j = 0; j < jobs.jobs.size(); ++j)
       if (jobs.jobs[j].object == owner) {
         job = &jobs.jobs[j];
-        run = &sr->outputs[j].result;
+        run = &framed[j];
       }
     for (int ch = 0; ch < 4; ++ch) {
       int byte = 0;
@@ -231,7 +235,7 @@ std::optional<CaseRender> RenderSceneCase(const GoldenCase& c, engine::EngineKin
     const std::string prefix = jobs.jobs.size() > 1 ? fmt::format("o{:02d}_", job.object) : "";
     const int object = job.object;
     AddStages(
-        sr->outputs[j].result, job.program, object, job.name, prefix,
+        framed[j], job.program, object, job.name, prefix,
         [&](size_t i) { return i < jobs.owner.size() && jobs.owner[i] == object; }, &r.stages);
   }
   r.milliseconds = sr->milliseconds;

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <climits>
 #include <cmath>
 #include <filesystem>
 #include <glm/geometric.hpp>
@@ -109,30 +110,21 @@ glm::mat4 ViewProjection(const Scene& s) {
   return proj * view;
 }
 
-}  // namespace
+void WarnExtraLights(const Scene& s, Diagnostics* d) {
+  if (s.lights.size() <= 1) return;
+  d->push_back({Severity::kWarning,
+                "S110",
+                s.file,
+                {},
+                fmt::format("lights: the generated shaders light with one light; using lights[0] "
+                            "and ignoring {} more",
+                            s.lights.size() - 1)});
+}
 
-std::optional<SceneJobs> BuildScene(const Scene& s, const BuildOptions& options,
-                                    Diagnostics* diags) {
-  const size_t before = diags->size();
-  SceneJobs out;
-  out.width = s.width;
-  out.height = s.height;
-  out.background = s.background;
-  const Light& light = s.lights.front();
-  if (s.lights.size() > 1)
-    diags->push_back(
-        {Severity::kWarning,
-         "S110",
-         s.file,
-         {},
-         fmt::format("lights: the generated shaders light with one light; using lights[0] "
-                     "and ignoring {} more",
-                     s.lights.size() - 1)});
-
-  // Rasterize every object once, with depth, so each pixel has one owner.
+// Rasterizes every object once, with depth, so each pixel has one owner.
+Framebuffer RasterizeScene(const Scene& s, const Light& light) {
   Framebuffer fb = MakeFramebuffer(s.width, s.height);
-  glm::mat4 vp = ViewProjection(s);
-  std::vector<Mesh> meshes;
+  const glm::mat4 vp = ViewProjection(s);
   for (size_t i = 0; i < s.objects.size(); ++i) {
     Mesh mesh = Tessellate(s.objects[i]);
     std::vector<VertexInputs> vin(mesh.vertices.size());
@@ -147,204 +139,310 @@ std::optional<SceneJobs> BuildScene(const Scene& s, const BuildOptions& options,
     }
     Rasterize(mesh, vin, vp, static_cast<int>(i), &fb);
   }
-  out.owner = fb.owner;
+  return fb;
+}
 
+// What each object owns after the depth test: its bounding rectangle and its pixel count.
+struct Coverage {
+  PixelRect rect;
+  int64_t covered = 0;
+};
+
+std::vector<Coverage> ObjectCoverage(const Framebuffer& fb, size_t objects) {
+  struct Bounds {
+    int x0 = INT_MAX, y0 = INT_MAX, x1 = -1, y1 = -1;
+    int64_t covered = 0;
+  };
+  std::vector<Bounds> b(objects);
+  for (int y = 0; y < fb.height; ++y)
+    for (int x = 0; x < fb.width; ++x) {
+      const int o =
+          fb.owner[static_cast<size_t>(y) * static_cast<size_t>(fb.width) + static_cast<size_t>(x)];
+      if (o < 0) continue;
+      Bounds& ob = b[static_cast<size_t>(o)];
+      ob.x0 = std::min(ob.x0, x);
+      ob.y0 = std::min(ob.y0, y);
+      ob.x1 = std::max(ob.x1, x);
+      ob.y1 = std::max(ob.y1, y);
+      ++ob.covered;
+    }
+  std::vector<Coverage> out(objects);
+  for (size_t i = 0; i < objects; ++i)
+    if (b[i].covered > 0)
+      out[i] = {{b[i].x0, b[i].y0, b[i].x1 - b[i].x0 + 1, b[i].y1 - b[i].y0 + 1}, b[i].covered};
+  return out;
+}
+
+// The map kinds the scene build can make: no normal map files yet, faceted exponent maps only.
+bool CheckMaps(const Scene& s, const Material& mat, const std::string& key, Diagnostics* d) {
+  if (mat.normal_map.kind == TextureSpec::Kind::kFile) {
+    Error(d, s, "S103",
+          fmt::format("{}.material.normal_map: normal map files are not supported yet; "
+                      "expected {{\"procedural\": \"wrinkled\"}} or no normal map",
+                      key));
+    return false;
+  }
+  const auto kind = mat.exponent_map.kind;
+  if (kind != TextureSpec::Kind::kNone && kind != TextureSpec::Kind::kFaceted) {
+    Error(d, s, "S103",
+          fmt::format("{}.material.exponent_map: expected {{\"procedural\": \"faceted\"}}", key));
+    return false;
+  }
+  return true;
+}
+
+// The power toolkit's options for a generated material, from the light and the material.
+std::optional<power::ShaderOptions> GeneratorOptions(const Scene& s, const Object& o,
+                                                     const Profile& profile, const Light& light,
+                                                     const std::string& key, Diagnostics* d) {
+  const Material& mat = o.material;
+  const bool per_pixel = mat.exponent_map.kind != TextureSpec::Kind::kNone;
+  power::ShaderOptions gen;
+  gen.use = mat.use == "spot" ? power::ShaderUse::kSpot : power::ShaderUse::kPhong;
+  if (!per_pixel) gen.n = mat.n;
+  gen.m = mat.m;
+  gen.chain = power::UniformChain(mat.m, 2);
+  gen.profile = profile;
+  gen.version = profile.Runs(11) ? 11 : 14;
+  gen.optimize = mat.optimize;
+  if (per_pixel) {
+    gen.n_min = mat.exponent_map.n_min;
+    gen.n_max = mat.exponent_map.n_max;
+  }
+  for (int c = 0; c < 3; ++c) {
+    gen.ambient[c] = mat.ambient[c] * light.ambient[c];
+    gen.diffuse[c] = light.diffuse[c];
+    gen.specular[c] = light.specular[c];
+    gen.light[c] = light.diffuse[c];
+  }
+  if (gen.use == power::ShaderUse::kSpot) {
+    if (o.type == Object::Type::kSphere || !light.spot_axis || light.directional) {
+      Error(d, s, "S104",
+            fmt::format("{}.material.use: \"spot\" needs a plane or quad lit by a "
+                        "point light with a \"spot\" cone (its tangent frame must be "
+                        "constant so the axis is one constant)",
+                        key));
+      return std::nullopt;
+    }
+    // The cone test is (surface-to-light) . (-axis) in the plane's constant tangent frame.
+    Mesh m = Tessellate(o);
+    glm::vec3 axis = InTangentSpace(m.vertices.front(), -glm::normalize(*light.spot_axis));
+    gen.spot_axis = {axis.x, axis.y, axis.z};
+  }
+  return gen;
+}
+
+// The shader text: a file, or generated by the power toolkit (`gen` then holds its options).
+bool ShaderText(const Scene& s, const Object& o, const Light& light, const std::string& key,
+                ObjectJob* job, power::ShaderOptions* gen, Diagnostics* d) {
+  const Material& mat = o.material;
+  if (!mat.shader.empty()) {
+    std::string path = Resolve(s, mat.shader), why;
+    if (!ReadFileLimited(path, kMaxShaderBytes, &job->shader_text, &why)) {
+      Error(d, s, "S101", fmt::format("{}.material.shader: {}", key, why));
+      return false;
+    }
+    job->shader_origin = path;
+    return true;
+  }
+  auto options = GeneratorOptions(s, o, job->profile, light, key, d);
+  if (!options) return false;
+  *gen = *options;
+  Diagnostics gd;
+  auto shader = power::GeneratePowerShader(*gen, &gd);
+  if (!shader) {
+    for (auto& g : gd) Error(d, s, "S105", fmt::format("{}.material: {}", key, g.message));
+    return false;
+  }
+  job->shader_text = shader->text;
+  const bool per_pixel = !gen->n.has_value();
+  job->shader_origin =
+      fmt::format("generated: {}, {}, m = {}", power::ShaderUseName(gen->use),
+                  per_pixel ? fmt::format("n in [{:g}, {:g}] per pixel", gen->n_min, gen->n_max)
+                            : fmt::format("n = {:g}", mat.n),
+                  mat.m);
+  return true;
+}
+
+// Parses and validates the job's shader for its profile; sets program and plan.
+bool CompileShader(ObjectJob* job, Diagnostics* d) {
+  auto parsed = Parse(job->shader_text, job->shader_origin);
+  if (!parsed.program || HasErrors(parsed.diagnostics)) {
+    d->insert(d->end(), parsed.diagnostics.begin(), parsed.diagnostics.end());
+    return false;
+  }
+  ValidationResult vr = Validate(*parsed.program, &job->profile);
+  if (!vr.valid()) {
+    d->insert(d->end(), vr.diagnostics.begin(), vr.diagnostics.end());
+    return false;
+  }
+  job->program = *parsed.program;
+  job->plan = vr.report.plan ? *vr.report.plan : MakePlan(job->program);
+  return true;
+}
+
+// The rasterized inputs over the job's rectangle: coverage where the object owns the pixel,
+// v0, v1, and texture coordinates for the stages the shader samples; the material's constants.
+void CropInputs(const Scene& s, const Framebuffer& fb, const Material& mat, ObjectJob* job) {
+  const PixelRect& r = job->rect;
+  const size_t n = r.Pixels();
+  PixelInputs& px = job->inputs.pixels;
+  px.width = r.width;
+  px.height = r.height;
+  px.background = s.background;
+  px.coverage.resize(n);
+  px.color[0].resize(n);
+  px.color[1].resize(n);
+  bool sampled = false;
+  for (int t = 0; t < kMaxTextureStages; ++t) sampled |= SamplesStage(job->plan, t);
+  std::vector<glm::vec4> texcoord(sampled ? n : 0);
+  for (size_t i = 0; i < n; ++i) {
+    const size_t f = r.FrameIndex(i, fb.width);
+    px.coverage[i] = fb.owner[f] == job->object;
+    px.color[0][i] = fb.color0[f];
+    px.color[1][i] = fb.color1[f];
+    if (sampled) texcoord[i] = fb.texcoord[f];
+  }
+  for (int t = 0; t < kMaxTextureStages; ++t)
+    if (SamplesStage(job->plan, t)) px.texcoord[static_cast<size_t>(t)] = texcoord;
+  for (const auto& [index, value] : mat.constants) {
+    job->inputs.constants[static_cast<size_t>(index)] = value;
+    job->inputs.constant_set[static_cast<size_t>(index)] = true;
+  }
+}
+
+// Stage 0 of the generated layouts: the normal map in rgb, A' (the exponent map translated by
+// the chain) in alpha, or 255 with a constant exponent.
+std::optional<Texture> NormalExponentTexture(const Scene& s, const Material& mat,
+                                             const power::ModifierChain& chain,
+                                             const std::string& key, const ObjectJob& job,
+                                             Diagnostics* d) {
+  const bool per_pixel = mat.exponent_map.kind != TextureSpec::Kind::kNone;
+  const int size = std::max(job.normals.size, job.exponents.size);
+  Texture t = MakeTexture(size, per_pixel ? "normal map + A' (exponent map)" : "normal map");
+  std::vector<uint8_t> alpha(static_cast<size_t>(size * size), 255);
+  if (per_pixel) {
+    power::ExponentMap em;
+    em.width = em.height = size;
+    em.n.resize(static_cast<size_t>(size * size));
+    for (int y = 0; y < size; ++y)
+      for (int x = 0; x < size; ++x)
+        em.n[static_cast<size_t>(y * size + x)] =
+            job.exponents.At(x * job.exponents.size / size, y * job.exponents.size / size);
+    Diagnostics td;
+    auto tr = power::TranslateTexture(em, chain, &td);
+    if (!tr || tr->out_of_range > 0) {
+      Error(d, s, "S106",
+            tr ? fmt::format("{}.material.exponent_map: {} texels have n outside [{}, {:.2f}] "
+                             "(first at {},{}); expected n_min >= m and n_max <= MaxN",
+                             key, tr->out_of_range, mat.m, tr->max_n,
+                             tr->first_out_of_range.front().first,
+                             tr->first_out_of_range.front().second)
+               : fmt::format("{}.material.exponent_map: {}", key,
+                             td.empty() ? "cannot translate" : td[0].message));
+      return std::nullopt;
+    }
+    alpha = tr->alpha;
+  }
+  for (int y = 0; y < size; ++y)
+    for (int x = 0; x < size; ++x) {
+      size_t idx = static_cast<size_t>(y * size + x);
+      glm::vec3 n = job.normals.At(x * job.normals.size / size, y * job.normals.size / size);
+      for (int c = 0; c < 3; ++c)
+        t.texels[4 * idx + static_cast<size_t>(c)] = ToUnorm8(0.5f * (n[c] + 1.0f));
+      t.texels[4 * idx + 3] = alpha[idx];
+    }
+  return t;
+}
+
+// The material's maps (float, kept for ExactPhong) and the textures of the stages the shader
+// samples. Generated layouts: stage 0 = normal map (rgb) + A' (alpha), stage 1 = diffuse
+// colour, stage 2 = specular colour; other stages stay unbound (they sample (0,0,0,1)).
+bool BuildTextures(const Scene& s, const Material& mat, const power::ModifierChain& chain,
+                   const std::string& key, ObjectJob* job, Diagnostics* d) {
+  job->normals = NormalMap(mat.normal_map);
+  job->exponents = ExponentMap(mat.exponent_map, mat.n);
+  auto diffuse = MaterialColor(s, mat.diffuse_map, mat.diffuse, key + ".material.diffuse_map", d);
+  auto specular =
+      MaterialColor(s, mat.specular_map, mat.specular, key + ".material.specular_map", d);
+  if (!diffuse || !specular) return false;
+  job->diffuse = *diffuse;
+  job->specular = *specular;
+  for (int stage = 0; stage < kMaxTextureStages; ++stage) {
+    if (!SamplesStage(job->plan, stage) || stage > 2) continue;
+    StageBinding& b = job->inputs.stages[static_cast<size_t>(stage)];
+    b.bound = true;
+    b.sampler = Sampler{Filter::kLinear, Wrap::kWrap};
+    if (stage == 0) {
+      auto t = NormalExponentTexture(s, mat, chain, key, *job, d);
+      if (!t) return false;
+      b.texture = std::move(*t);
+    } else {
+      b.texture = ColorTexture(stage == 1 ? job->diffuse : job->specular,
+                               stage == 1 ? "diffuse" : "specular");
+    }
+    job->textures_built.push_back(stage);
+  }
+  return true;
+}
+
+// One object's job over its rectangle; nullopt (with diagnostics) when it cannot be built.
+std::optional<ObjectJob> BuildObject(const Scene& s, const BuildOptions& options,
+                                     const Framebuffer& fb, size_t i, const Coverage& coverage,
+                                     Diagnostics* diags) {
+  const Object& o = s.objects[i];
+  const Material& mat = o.material;
+  const Light& light = s.lights.front();
+  const std::string key = fmt::format("objects[{}]", i);
+  ObjectJob job;
+  job.object = static_cast<int>(i);
+  job.name = o.name;
+  job.rect = coverage.rect;
+  job.covered = coverage.covered;
+  const std::string profile_name =
+      !options.profile.empty() ? options.profile : o.profile.value_or(s.profile);
+  Diagnostics pd;
+  auto profile = ResolveProfile(profile_name, &pd);
+  if (!profile) {
+    for (auto& d : pd) Error(diags, s, "S102", fmt::format("{}: {}", key, d.message));
+    return std::nullopt;
+  }
+  job.profile = *profile;
+  power::ShaderOptions gen;
+  if (!CheckMaps(s, mat, key, diags) || !ShaderText(s, o, light, key, &job, &gen, diags) ||
+      !CompileShader(&job, diags))
+    return std::nullopt;
+  CropInputs(s, fb, mat, &job);
+  if (!BuildTextures(s, mat, gen.chain, key, &job, diags)) return std::nullopt;
+  job.generated_phong = mat.shader.empty() && gen.use == power::ShaderUse::kPhong;
+  for (int c = 0; c < 3; ++c) {
+    job.ambient_product[c] = mat.ambient[c] * light.ambient[c];
+    job.light_diffuse[c] = light.diffuse[c];
+    job.light_specular[c] = light.specular[c];
+  }
+  return job;
+}
+
+}  // namespace
+
+std::optional<SceneJobs> BuildScene(const Scene& s, const BuildOptions& options,
+                                    Diagnostics* diags) {
+  const size_t before = diags->size();
+  WarnExtraLights(s, diags);
+  SceneJobs out;
+  out.width = s.width;
+  out.height = s.height;
+  out.background = s.background;
+  const Framebuffer fb = RasterizeScene(s, s.lights.front());
+  const std::vector<Coverage> coverage = ObjectCoverage(fb, s.objects.size());
+  out.owner = fb.owner;
   for (size_t i = 0; i < s.objects.size(); ++i) {
-    const Object& o = s.objects[i];
-    const Material& mat = o.material;
-    const std::string key = fmt::format("objects[{}]", i);
-    int64_t covered = std::count(fb.owner.begin(), fb.owner.end(), static_cast<int>(i));
-    if (covered == 0) {
+    if (coverage[i].covered == 0) {
       out.skipped.push_back(static_cast<int>(i));
       continue;
     }
-    ObjectJob job;
-    job.object = static_cast<int>(i);
-    job.name = o.name;
-    job.covered = covered;
-    std::string profile_name =
-        !options.profile.empty() ? options.profile : o.profile.value_or(s.profile);
-    Diagnostics pd;
-    auto profile = ResolveProfile(profile_name, &pd);
-    if (!profile) {
-      for (auto& d : pd) Error(diags, s, "S102", fmt::format("{}: {}", key, d.message));
-      continue;
-    }
-    job.profile = *profile;
-
-    // Material maps (float), only those the material names; exponent map only when per-pixel.
-    const bool per_pixel = mat.exponent_map.kind != TextureSpec::Kind::kNone;
-    if (mat.normal_map.kind == TextureSpec::Kind::kFile) {
-      Error(diags, s, "S103",
-            fmt::format("{}.material.normal_map: normal map files are not supported yet; "
-                        "expected {{\"procedural\": \"wrinkled\"}} or no normal map",
-                        key));
-      continue;
-    }
-    if (per_pixel && mat.exponent_map.kind != TextureSpec::Kind::kFaceted) {
-      Error(diags, s, "S103",
-            fmt::format("{}.material.exponent_map: expected {{\"procedural\": \"faceted\"}}", key));
-      continue;
-    }
-
-    // The shader: a file, or generated by the power toolkit from the lights and the material.
-    power::ShaderOptions gen;
-    if (mat.shader.empty()) {
-      gen.use = mat.use == "spot" ? power::ShaderUse::kSpot : power::ShaderUse::kPhong;
-      if (!per_pixel) gen.n = mat.n;
-      gen.m = mat.m;
-      gen.chain = power::UniformChain(mat.m, 2);
-      gen.profile = job.profile;
-      gen.version = job.profile.Runs(11) ? 11 : 14;
-      gen.optimize = mat.optimize;
-      if (per_pixel) {
-        gen.n_min = mat.exponent_map.n_min;
-        gen.n_max = mat.exponent_map.n_max;
-      }
-      for (int c = 0; c < 3; ++c) {
-        gen.ambient[c] = mat.ambient[c] * light.ambient[c];
-        gen.diffuse[c] = light.diffuse[c];
-        gen.specular[c] = light.specular[c];
-        gen.light[c] = light.diffuse[c];
-      }
-      if (gen.use == power::ShaderUse::kSpot) {
-        if (o.type == Object::Type::kSphere || !light.spot_axis || light.directional) {
-          Error(diags, s, "S104",
-                fmt::format("{}.material.use: \"spot\" needs a plane or quad lit by a "
-                            "point light with a \"spot\" cone (its tangent frame must be "
-                            "constant so the axis is one constant)",
-                            key));
-          continue;
-        }
-        // The cone test is (surface-to-light) . (-axis) in the plane's constant tangent frame.
-        Mesh m = Tessellate(o);
-        glm::vec3 axis = InTangentSpace(m.vertices.front(), -glm::normalize(*light.spot_axis));
-        gen.spot_axis = {axis.x, axis.y, axis.z};
-      }
-      Diagnostics gd;
-      auto shader = power::GeneratePowerShader(gen, &gd);
-      if (!shader) {
-        for (auto& d : gd) Error(diags, s, "S105", fmt::format("{}.material: {}", key, d.message));
-        continue;
-      }
-      job.shader_text = shader->text;
-      job.shader_origin =
-          fmt::format("generated: {}, {}, m = {}", power::ShaderUseName(gen.use),
-                      per_pixel ? fmt::format("n in [{:g}, {:g}] per pixel", gen.n_min, gen.n_max)
-                                : fmt::format("n = {:g}", mat.n),
-                      mat.m);
-    } else {
-      std::string path = Resolve(s, mat.shader), why;
-      if (!ReadFileLimited(path, kMaxShaderBytes, &job.shader_text, &why)) {
-        Error(diags, s, "S101", fmt::format("{}.material.shader: {}", key, why));
-        continue;
-      }
-      job.shader_origin = path;
-    }
-    auto parsed = Parse(job.shader_text, job.shader_origin);
-    if (!parsed.program || HasErrors(parsed.diagnostics)) {
-      for (auto& d : parsed.diagnostics) diags->push_back(d);
-      continue;
-    }
-    ValidationResult vr = Validate(*parsed.program, &job.profile);
-    if (!vr.valid()) {
-      for (auto& d : vr.diagnostics) diags->push_back(d);
-      continue;
-    }
-    job.program = *parsed.program;
-    job.plan = vr.report.plan ? *vr.report.plan : MakePlan(job.program);
-
-    // Per-pixel inputs over the owned pixels.
-    PixelInputs& px = job.inputs.pixels;
-    px.width = s.width;
-    px.height = s.height;
-    px.background = s.background;
-    px.coverage.assign(fb.owner.size(), 0);
-    for (size_t p = 0; p < fb.owner.size(); ++p)
-      px.coverage[p] = fb.owner[p] == static_cast<int>(i);
-    px.color[0] = fb.color0;
-    px.color[1] = fb.color1;
-    for (int t = 0; t < kMaxTextureStages; ++t)
-      if (SamplesStage(job.plan, t)) px.texcoord[static_cast<size_t>(t)] = fb.texcoord;
-    for (const auto& [index, value] : mat.constants) {
-      job.inputs.constants[static_cast<size_t>(index)] = value;
-      job.inputs.constant_set[static_cast<size_t>(index)] = true;
-    }
-
-    // Textures: only the stages the shader samples. Generated layouts: stage 0 = normal map
-    // (rgb) + A' (alpha), stage 1 = diffuse colour, stage 2 = specular colour.
-    job.normals = NormalMap(mat.normal_map);
-    job.exponents = ExponentMap(mat.exponent_map, mat.n);
-    auto diffuse =
-        MaterialColor(s, mat.diffuse_map, mat.diffuse, key + ".material.diffuse_map", diags);
-    auto specular =
-        MaterialColor(s, mat.specular_map, mat.specular, key + ".material.specular_map", diags);
-    if (!diffuse || !specular) continue;
-    job.diffuse = *diffuse;
-    job.specular = *specular;
-    Sampler sampler{Filter::kLinear, Wrap::kWrap};
-    bool failed = false;
-    for (int stage = 0; stage < kMaxTextureStages && !failed; ++stage) {
-      if (!SamplesStage(job.plan, stage)) continue;
-      StageBinding& b = job.inputs.stages[static_cast<size_t>(stage)];
-      b.bound = true;
-      b.sampler = sampler;
-      if (stage == 0) {
-        int size = std::max(job.normals.size, job.exponents.size);
-        Texture t = MakeTexture(size, per_pixel ? "normal map + A' (exponent map)" : "normal map");
-        std::vector<uint8_t> alpha(static_cast<size_t>(size * size), 255);
-        if (per_pixel) {
-          power::ExponentMap em;
-          em.width = em.height = size;
-          em.n.resize(static_cast<size_t>(size * size));
-          for (int y = 0; y < size; ++y)
-            for (int x = 0; x < size; ++x)
-              em.n[static_cast<size_t>(y * size + x)] =
-                  job.exponents.At(x * job.exponents.size / size, y * job.exponents.size / size);
-          Diagnostics td;
-          auto tr = power::TranslateTexture(em, gen.chain, &td);
-          if (!tr || tr->out_of_range > 0) {
-            Error(
-                diags, s, "S106",
-                tr ? fmt::format("{}.material.exponent_map: {} texels have n outside [{}, {:.2f}] "
-                                 "(first at {},{}); expected n_min >= m and n_max <= MaxN",
-                                 key, tr->out_of_range, mat.m, tr->max_n,
-                                 tr->first_out_of_range.front().first,
-                                 tr->first_out_of_range.front().second)
-                   : fmt::format("{}.material.exponent_map: {}", key,
-                                 td.empty() ? "cannot translate" : td[0].message));
-            failed = true;
-            break;
-          }
-          alpha = tr->alpha;
-        }
-        for (int y = 0; y < size; ++y)
-          for (int x = 0; x < size; ++x) {
-            size_t idx = static_cast<size_t>(y * size + x);
-            glm::vec3 n = job.normals.At(x * job.normals.size / size, y * job.normals.size / size);
-            for (int c = 0; c < 3; ++c)
-              t.texels[4 * idx + static_cast<size_t>(c)] = ToUnorm8(0.5f * (n[c] + 1.0f));
-            t.texels[4 * idx + 3] = alpha[idx];
-          }
-        b.texture = std::move(t);
-      } else if (stage == 1) {
-        b.texture = ColorTexture(job.diffuse, "diffuse");
-      } else if (stage == 2) {
-        b.texture = ColorTexture(job.specular, "specular");
-      } else {
-        b.bound = false;  // not part of the generated layouts: samples (0,0,0,1)
-        continue;
-      }
-      job.textures_built.push_back(stage);
-    }
-    if (failed) continue;
-    job.generated_phong = mat.shader.empty() && gen.use == power::ShaderUse::kPhong;
-    for (int c = 0; c < 3; ++c) {
-      job.ambient_product[c] = mat.ambient[c] * light.ambient[c];
-      job.light_diffuse[c] = light.diffuse[c];
-      job.light_specular[c] = light.specular[c];
-    }
-    out.jobs.push_back(std::move(job));
+    auto job = BuildObject(s, options, fb, i, coverage[i], diags);
+    if (job) out.jobs.push_back(std::move(*job));
   }
   if (HasErrors(Diagnostics(diags->begin() + static_cast<long>(before), diags->end())))
     return std::nullopt;
@@ -354,12 +452,49 @@ std::optional<SceneJobs> BuildScene(const Scene& s, const BuildOptions& options,
 std::vector<glm::vec4> Compose(const SceneJobs& jobs, const std::vector<RunResult>& results) {
   std::vector<glm::vec4> image(jobs.owner.size(), jobs.background);
   for (size_t j = 0; j < jobs.jobs.size() && j < results.size(); ++j) {
+    const ObjectJob& job = jobs.jobs[j];
     const RunResult& r = results[j];
     float scale = r.grid_denominator > 0 ? 1.0f / static_cast<float>(r.grid_denominator) : 1.0f;
-    for (size_t p = 0; p < image.size() && p < r.r0.values.size(); ++p)
-      if (jobs.owner[p] == jobs.jobs[j].object) image[p] = r.r0.values[p] * scale;
+    for (size_t i = 0; i < job.rect.Pixels() && i < r.r0.values.size(); ++i) {
+      const size_t p = job.rect.FrameIndex(i, jobs.width);
+      if (jobs.owner[p] == job.object) image[p] = r.r0.values[i] * scale;
+    }
   }
   return image;
+}
+
+namespace {
+// A rectangle's plane pasted into a frame-sized one, `fill` elsewhere.
+template <typename T>
+std::vector<T> PasteInFrame(const SceneJobs& jobs, const PixelRect& rect,
+                            const std::vector<T>& plane, T fill) {
+  if (plane.empty()) return {};
+  std::vector<T> frame(static_cast<size_t>(jobs.width) * static_cast<size_t>(jobs.height), fill);
+  for (size_t i = 0; i < rect.Pixels() && i < plane.size(); ++i)
+    frame[rect.FrameIndex(i, jobs.width)] = plane[i];
+  return frame;
+}
+
+RegisterImage RegisterInFrame(const SceneJobs& jobs, const PixelRect& rect,
+                              const RegisterImage& image) {
+  RegisterImage out = image;
+  out.width = jobs.width;
+  out.height = jobs.height;
+  out.values = PasteInFrame(jobs, rect, image.values, glm::vec4(0));
+  return out;
+}
+}  // namespace
+
+RunResult InFrame(const SceneJobs& jobs, const ObjectJob& job, const RunResult& result) {
+  RunResult out = result;
+  out.width = jobs.width;
+  out.height = jobs.height;
+  for (StageResult& s : out.stages)
+    for (RegisterImage& w : s.written) w = RegisterInFrame(jobs, job.rect, w);
+  out.r0 = RegisterInFrame(jobs, job.rect, result.r0);
+  out.killed = PasteInFrame(jobs, job.rect, result.killed, uint8_t{0});
+  out.depth = PasteInFrame(jobs, job.rect, result.depth, 0.0f);
+  return out;
 }
 
 namespace {
@@ -384,12 +519,13 @@ std::vector<glm::vec4> ExactPhong(const Scene& scene, const SceneJobs& jobs) {
     if (!job.generated_phong) continue;
     const PixelInputs& px = job.inputs.pixels;
     const auto& tc = px.texcoord[0];
-    for (size_t p = 0; p < image.size(); ++p) {
-      if (!px.coverage[p] || tc.empty()) continue;
-      float u = tc[p].x, v = tc[p].y;
+    if (tc.empty()) continue;
+    for (size_t i = 0; i < job.rect.Pixels(); ++i) {
+      if (!px.coverage[i]) continue;
+      float u = tc[i].x, v = tc[i].y;
       glm::dvec3 n = glm::normalize(glm::dvec3(SampleWrapLinear(job.normals, u, v)));
-      glm::dvec3 l = glm::dvec3(px.color[0][p]) * 2.0 - 1.0;
-      glm::dvec3 h = glm::dvec3(px.color[1][p]) * 2.0 - 1.0;
+      glm::dvec3 l = glm::dvec3(px.color[0][i]) * 2.0 - 1.0;
+      glm::dvec3 h = glm::dvec3(px.color[1][i]) * 2.0 - 1.0;
       double ndl = std::clamp(glm::dot(n, l), 0.0, 1.0);
       double ndh = std::clamp(glm::dot(n, h), 0.0, 1.0);
       double e = SampleWrapLinear(job.exponents, u, v);
@@ -397,7 +533,8 @@ std::vector<glm::vec4> ExactPhong(const Scene& scene, const SceneJobs& jobs) {
       glm::dvec3 ks = glm::dvec3(SampleWrapLinear(job.specular, u, v));
       glm::dvec3 c = glm::dvec3(job.ambient_product) + kd * glm::dvec3(job.light_diffuse) * ndl +
                      ks * glm::dvec3(job.light_specular) * std::pow(ndh, e);
-      image[p] = glm::vec4(glm::clamp(glm::vec3(c), 0.0f, 1.0f), 1.0f);
+      image[job.rect.FrameIndex(i, jobs.width)] =
+          glm::vec4(glm::clamp(glm::vec3(c), 0.0f, 1.0f), 1.0f);
     }
   }
   return image;

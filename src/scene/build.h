@@ -1,8 +1,9 @@
-// Scene -> one job per visible object (issue 6): its validated shader, its profile and the
-// per-pixel inputs over the pixels it owns after the depth test. Engines then run each job;
-// Compose puts the results together. Only what a shader samples is built (design.md
-// decision 4): no texture for a stage no instruction reads, no job for an object that covers
-// no pixel.
+// Scene -> one job per visible object: its validated shader, its profile and the per-pixel
+// inputs over the pixels it owns after the depth test. Engines then run each job; Compose puts
+// the results together. Only what a shader samples is built (design.md decision 4): no texture
+// for a stage no instruction reads, no job for an object that covers no pixel. A scene pays for
+// what it covers (design.md decision 11): each job runs over its object's bounding rectangle
+// alone, and its results are pasted into the frame.
 #pragma once
 
 #include <optional>
@@ -21,6 +22,18 @@
 
 namespace ps1x::scene {
 
+// A rectangle of the frame (x right, y down); jobs, their inputs and their results cover one.
+struct PixelRect {
+  int x = 0, y = 0, width = 0, height = 0;
+  size_t Pixels() const { return static_cast<size_t>(width) * static_cast<size_t>(height); }
+  // The frame index of the rectangle's pixel `i` (row-major in the rectangle).
+  size_t FrameIndex(size_t i, int frame_width) const {
+    const size_t w = static_cast<size_t>(width);
+    return (static_cast<size_t>(y) + i / w) * static_cast<size_t>(frame_width) +
+           static_cast<size_t>(x) + i % w;
+  }
+};
+
 struct ObjectJob {
   int object = 0;  // index into Scene::objects
   std::string name;
@@ -29,7 +42,8 @@ struct ObjectJob {
   Program program;
   Plan plan;
   Profile profile;
-  ShaderInputs inputs;  // coverage = the pixels this object owns
+  PixelRect rect;       // the bounding rectangle of the pixels this object owns
+  ShaderInputs inputs;  // over `rect`; coverage = the pixels this object owns
   int64_t covered = 0;
   std::vector<int> textures_built;  // stages bound
   // What the generated Phong material was built from, for ExactPhong (float, not quantized).
@@ -58,8 +72,13 @@ std::optional<SceneJobs> BuildScene(const Scene& scene, const BuildOptions& opti
                                     Diagnostics* diags);
 
 // The final image: each object's r0 where it owns the pixel, the background elsewhere.
-// `results` parallels `jobs.jobs`. Values are reals (count / D).
+// `results` parallels `jobs.jobs` (each over its job's rectangle). Values are reals (count / D).
 std::vector<glm::vec4> Compose(const SceneJobs& jobs, const std::vector<RunResult>& results);
+
+// A job's result over the whole frame, for callers that index results by frame pixel (golden
+// stage images): its images pasted at the rectangle, 0 outside it. Meaningful only where the
+// object owns the pixel, as a full-frame job's images were.
+RunResult InFrame(const SceneJobs& jobs, const ObjectJob& job, const RunResult& result);
 
 // The ideal the approximation aims at: the same lighting with exact pow(N.H, n) in double
 // precision from the same per-pixel inputs (normal map texels, interpolated v#) - the

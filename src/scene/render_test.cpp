@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "engine/engine.h"
 #include "scene/scene.h"
 
@@ -55,6 +57,54 @@ TEST(RenderScene, ReferenceMultipassAndFusedAreBitIdenticalOnASmallScene) {
   for (size_t e = 1; e < images.size(); ++e)
     for (size_t p = 0; p < images[0].size(); ++p)
       ASSERT_EQ(images[e][p], images[0][p]) << "engine " << e << " pixel " << p;
+}
+
+// A scene pays for what it covers: each job runs over the bounding rectangle of the pixels its
+// object owns (found here from the owner map directly), and nothing else.
+TEST(RenderScene, EachJobRunsOverItsObjectsBoundingRectangle) {
+  Diagnostics d;
+  auto scene = ParseScene(kScene, "small.json", &d);
+  ASSERT_TRUE(scene);
+  engine::Session session(engine::BackendKind::kOsMesa);
+  RenderOptions options;
+  options.engine = engine::EngineKind::kFused;
+  auto r = RenderScene(*scene, options, session, &d);
+  ASSERT_TRUE(r) << (d.empty() ? "" : FormatDiagnostic(d.back()));
+  const int w = r->jobs.width;
+  for (size_t j = 0; j < r->jobs.jobs.size(); ++j) {
+    const ObjectJob& job = r->jobs.jobs[j];
+    int x0 = w, y0 = r->jobs.height, x1 = -1, y1 = -1;
+    int64_t owned = 0;
+    for (size_t p = 0; p < r->jobs.owner.size(); ++p)
+      if (r->jobs.owner[p] == job.object) {
+        const int x = static_cast<int>(p) % w, y = static_cast<int>(p) / w;
+        x0 = std::min(x0, x);
+        y0 = std::min(y0, y);
+        x1 = std::max(x1, x);
+        y1 = std::max(y1, y);
+        ++owned;
+      }
+    EXPECT_EQ(job.rect.x, x0);
+    EXPECT_EQ(job.rect.y, y0);
+    EXPECT_EQ(job.rect.width, x1 - x0 + 1);
+    EXPECT_EQ(job.rect.height, y1 - y0 + 1);
+    EXPECT_LT(job.rect.width, w);  // two side-by-side spheres: neither spans the frame
+    EXPECT_EQ(job.inputs.pixels.width, job.rect.width);
+    EXPECT_EQ(job.inputs.pixels.height, job.rect.height);
+    EXPECT_EQ(r->outputs[j].result.width, job.rect.width);
+    EXPECT_EQ(r->outputs[j].result.height, job.rect.height);
+    int64_t covered = 0;
+    for (uint8_t c : job.inputs.pixels.coverage) covered += c;
+    EXPECT_EQ(covered, owned);
+    EXPECT_EQ(job.covered, owned);
+    // InFrame puts the rectangle's r0 back where the object owns the frame's pixels.
+    RunResult framed = InFrame(r->jobs, job, r->outputs[j].result);
+    ASSERT_EQ(framed.r0.values.size(), r->jobs.owner.size());
+    const float scale = 1.0f / static_cast<float>(framed.grid_denominator);
+    for (size_t p = 0; p < r->jobs.owner.size(); ++p) {
+      if (r->jobs.owner[p] == job.object) ASSERT_EQ(framed.r0.values[p] * scale, r->image[p]);
+    }
+  }
 }
 
 TEST(RenderScene, ObjectOutsideTheViewRunsNothing) {
