@@ -102,7 +102,8 @@ TEST(RenderScene, EachJobRunsOverItsObjectsBoundingRectangle) {
     ASSERT_EQ(framed.r0.values.size(), r->jobs.owner.size());
     const float scale = 1.0f / static_cast<float>(framed.grid_denominator);
     for (size_t p = 0; p < r->jobs.owner.size(); ++p) {
-      if (r->jobs.owner[p] == job.object) ASSERT_EQ(framed.r0.values[p] * scale, r->image[p]);
+      if (r->jobs.owner[p] != job.object) continue;
+      ASSERT_EQ(framed.r0.values[p] * scale, r->image[p]) << "pixel " << p;
     }
   }
 }
