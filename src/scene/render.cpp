@@ -10,16 +10,29 @@
 
 namespace ps1x::scene {
 
-std::optional<SceneRender> RenderScene(const Scene& scene, const RenderOptions& options,
-                                       engine::Session& session, Diagnostics* diags) {
-  auto jobs = BuildScene(scene, options.build, diags);
-  if (!jobs) return std::nullopt;
-  SceneRender out;
-  out.jobs = std::move(*jobs);
-  std::vector<RunResult> results;
-  for (size_t j = 0; j < out.jobs.jobs.size(); ++j) {
-    const ObjectJob& job = out.jobs.jobs[j];
-    if (options.progress) options.progress(j, out.jobs.jobs.size(), job.name);
+namespace {
+
+double MsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+      .count();
+}
+
+void AddRun(const engine::RunOutput& run, ScenePhases* p) {
+  p->run_ms += run.milliseconds;
+  p->compile_ms += run.compile_milliseconds;
+  p->inputs_ms += run.gl_times.inputs_ms;
+  p->upload_ms += run.gl_times.upload_ms;
+  p->draw_ms += run.gl_times.draw_ms;
+  p->readback_ms += run.gl_times.readback_ms;
+  p->counts_ms += run.gl_times.counts_ms;
+}
+
+// Runs every job on the engine into out->outputs; false after an S120 error.
+bool RunJobs(const Scene& scene, const RenderOptions& options, engine::Session& session,
+             SceneRender* out, Diagnostics* diags) {
+  for (size_t j = 0; j < out->jobs.jobs.size(); ++j) {
+    const ObjectJob& job = out->jobs.jobs[j];
+    if (options.progress) options.progress(j, out->jobs.jobs.size(), job.name);
     engine::RunRequest req;
     req.program = &job.program;
     req.plan = &job.plan;
@@ -35,13 +48,50 @@ std::optional<SceneRender> RenderScene(const Scene& scene, const RenderOptions& 
                         {},
                         fmt::format("objects[{}] ({}): engine {}: {}", job.object, job.name,
                                     engine::EngineName(options.engine), why)});
-      return std::nullopt;
+      return false;
     }
-    out.milliseconds += run->milliseconds;
-    results.push_back(run->result);
-    out.outputs.push_back(std::move(*run));
+    AddRun(*run, &out->phases);
+    out->outputs.push_back(std::move(*run));
   }
-  out.image = Compose(out.jobs, results);
+  return true;
+}
+
+// Runs the jobs of out->jobs and composes the image.
+bool RunAndCompose(const Scene& scene, const RenderOptions& options, engine::Session& session,
+                   SceneRender* out, Diagnostics* diags) {
+  if (!RunJobs(scene, options, session, out, diags)) return false;
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<RunResult> finals(out->outputs.size());  // r0 alone: stage images stay put
+  for (size_t j = 0; j < finals.size(); ++j) {
+    finals[j].grid_denominator = out->outputs[j].result.grid_denominator;
+    finals[j].r0 = out->outputs[j].result.r0;
+  }
+  out->image = Compose(out->jobs, finals);
+  out->phases.compose_ms = MsSince(start);
+  out->milliseconds = out->phases.run_ms;
+  return true;
+}
+
+}  // namespace
+
+std::optional<SceneRender> RenderJobs(const Scene& scene, const SceneJobs& jobs,
+                                      const RenderOptions& options, engine::Session& session,
+                                      Diagnostics* diags) {
+  SceneRender out;
+  out.jobs = jobs;
+  if (!RunAndCompose(scene, options, session, &out, diags)) return std::nullopt;
+  return out;
+}
+
+std::optional<SceneRender> RenderScene(const Scene& scene, const RenderOptions& options,
+                                       engine::Session& session, Diagnostics* diags) {
+  const auto build_start = std::chrono::steady_clock::now();
+  auto jobs = BuildScene(scene, options.build, diags);
+  if (!jobs) return std::nullopt;
+  SceneRender out;
+  out.phases.build_ms = MsSince(build_start);
+  out.jobs = std::move(*jobs);
+  if (!RunAndCompose(scene, options, session, &out, diags)) return std::nullopt;
   return out;
 }
 

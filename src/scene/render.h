@@ -21,16 +21,37 @@ struct RenderOptions {
   std::function<void(size_t, size_t, const std::string&)> progress;
 };
 
+// Where a scene render's wall time went. The engine phases are summed over the objects' runs
+// (engine::GlTimes; zero for the reference, whose whole run is `run_ms`).
+struct ScenePhases {
+  double build_ms = 0;     // rasterize, fit, generate and validate shaders, make maps and inputs
+  double run_ms = 0;       // every engine run, wall (the sum of the phases below and the rest)
+  double compile_ms = 0;   // GL programs compiled during the runs
+  double inputs_ms = 0;    // inputs converted to grid counts
+  double upload_ms = 0;    // textures uploaded or cleared
+  double draw_ms = 0;      // passes drawn and finished
+  double readback_ms = 0;  // results read back
+  double counts_ms = 0;    // clip/saturate counts, r0 assembled
+  double compose_ms = 0;   // objects pasted into the frame
+};
+
 struct SceneRender {
   SceneJobs jobs;
   std::vector<engine::RunOutput> outputs;  // parallel to jobs.jobs
   std::vector<glm::vec4> image;            // composed final colour (reals), row-major
-  double milliseconds = 0;                 // all engine runs
+  double milliseconds = 0;                 // all engine runs (= phases.run_ms)
+  ScenePhases phases;
 };
 
 // Diagnostics from building, plus one S120 error naming the object when an engine cannot run.
 std::optional<SceneRender> RenderScene(const Scene& scene, const RenderOptions& options,
                                        engine::Session& session, Diagnostics* diags);
+
+// The same from jobs already built (a benchmark renders one build many times); `jobs` is
+// copied into the result. nullopt after an S120 error.
+std::optional<SceneRender> RenderJobs(const Scene& scene, const SceneJobs& jobs,
+                                      const RenderOptions& options, engine::Session& session,
+                                      Diagnostics* diags);
 
 // Banding measure (issue 6), inside one object's highlight: the pixels whose exact colour's
 // brightest channel is within `highlight_fraction` of the object's exact peak. Banding is a
