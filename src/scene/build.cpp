@@ -1,6 +1,7 @@
 #include "scene/build.h"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <climits>
@@ -8,6 +9,7 @@
 #include <filesystem>
 #include <glm/geometric.hpp>
 #include <glm/gtc/matrix_transform.hpp>
+#include <map>
 
 #include "asm/parser.h"
 #include "common/atomic_file.h"
@@ -311,6 +313,36 @@ void CropInputs(const Scene& s, const Framebuffer& fb, const Material& mat, Obje
   }
 }
 
+// Maps and textures made once per build: objects that share a map spec (Figure 12's 16 spheres
+// use three normal maps, two exponent maps and two specular maps) share its planes.
+struct MapCache {
+  std::map<std::string, Plane<glm::vec3>> normals;
+  std::map<std::string, Plane<float>> exponents;
+  std::map<std::string, Plane<glm::vec4>> colors;
+  std::map<std::string, Texture> stage0;
+};
+
+// Every field of a spec, floats in hexadecimal (exact): equal keys make equal maps.
+std::string SpecKey(const TextureSpec& t) {
+  auto v4 = [](const glm::vec4& v) {
+    return fmt::format("{:a},{:a},{:a},{:a}", v.x, v.y, v.z, v.w);
+  };
+  return fmt::format("{}|{}|{}|{}|{:a}|{:a}|{}|{:a}|{:a}|{}|{}", static_cast<int>(t.kind), t.file,
+                     v4(t.color), v4(t.spot_color), t.amplitude, t.frequency, t.facets, t.n_min,
+                     t.n_max, t.size, t.seed);
+}
+
+std::string ChainKey(const power::ModifierChain& chain) {
+  return fmt::format("{}", fmt::join(chain.shifts, ","));
+}
+
+template <typename T, typename Make>
+const T& Cached(std::map<std::string, T>* cache, const std::string& key, const Make& make) {
+  auto it = cache->find(key);
+  if (it == cache->end()) it = cache->emplace(key, make()).first;
+  return it->second;
+}
+
 // Stage 0 of the generated layouts: the normal map in rgb, A' (the exponent map translated by
 // the chain) in alpha, or 255 with a constant exponent.
 std::optional<Texture> NormalExponentTexture(const Scene& s, const Material& mat,
@@ -359,12 +391,23 @@ std::optional<Texture> NormalExponentTexture(const Scene& s, const Material& mat
 // samples. Generated layouts: stage 0 = normal map (rgb) + A' (alpha), stage 1 = diffuse
 // colour, stage 2 = specular colour; other stages stay unbound (they sample (0,0,0,1)).
 bool BuildTextures(const Scene& s, const Material& mat, const power::ModifierChain& chain,
-                   const std::string& key, ObjectJob* job, Diagnostics* d) {
-  job->normals = NormalMap(mat.normal_map);
-  job->exponents = ExponentMap(mat.exponent_map, mat.n);
-  auto diffuse = MaterialColor(s, mat.diffuse_map, mat.diffuse, key + ".material.diffuse_map", d);
-  auto specular =
-      MaterialColor(s, mat.specular_map, mat.specular, key + ".material.specular_map", d);
+                   const std::string& key, MapCache* cache, ObjectJob* job, Diagnostics* d) {
+  job->normals =
+      Cached(&cache->normals, SpecKey(mat.normal_map), [&] { return NormalMap(mat.normal_map); });
+  const std::string exponent_key = fmt::format("{}|{:a}", SpecKey(mat.exponent_map), mat.n);
+  job->exponents =
+      Cached(&cache->exponents, exponent_key, [&] { return ExponentMap(mat.exponent_map, mat.n); });
+  auto color = [&](const TextureSpec& spec, const glm::vec3& fallback, const std::string& what) {
+    const std::string k =
+        fmt::format("{}|{:a},{:a},{:a}", SpecKey(spec), fallback.x, fallback.y, fallback.z);
+    auto it = cache->colors.find(k);
+    if (it != cache->colors.end()) return std::optional<Plane<glm::vec4>>(it->second);
+    auto plane = MaterialColor(s, spec, fallback, key + ".material." + what, d);
+    if (plane) cache->colors.emplace(k, *plane);  // a file that fails is reported per object
+    return plane;
+  };
+  auto diffuse = color(mat.diffuse_map, mat.diffuse, "diffuse_map");
+  auto specular = color(mat.specular_map, mat.specular, "specular_map");
   if (!diffuse || !specular) return false;
   job->diffuse = *diffuse;
   job->specular = *specular;
@@ -374,9 +417,15 @@ bool BuildTextures(const Scene& s, const Material& mat, const power::ModifierCha
     b.bound = true;
     b.sampler = Sampler{Filter::kLinear, Wrap::kWrap};
     if (stage == 0) {
-      auto t = NormalExponentTexture(s, mat, chain, key, *job, d);
-      if (!t) return false;
-      b.texture = std::move(*t);
+      const std::string k =
+          fmt::format("{}#{}#{}", SpecKey(mat.normal_map), exponent_key, ChainKey(chain));
+      auto it = cache->stage0.find(k);
+      if (it == cache->stage0.end()) {
+        auto t = NormalExponentTexture(s, mat, chain, key, *job, d);
+        if (!t) return false;
+        it = cache->stage0.emplace(k, std::move(*t)).first;
+      }
+      b.texture = it->second;
     } else {
       b.texture = ColorTexture(stage == 1 ? job->diffuse : job->specular,
                                stage == 1 ? "diffuse" : "specular");
@@ -389,7 +438,7 @@ bool BuildTextures(const Scene& s, const Material& mat, const power::ModifierCha
 // One object's job over its rectangle; nullopt (with diagnostics) when it cannot be built.
 std::optional<ObjectJob> BuildObject(const Scene& s, const BuildOptions& options,
                                      const Framebuffer& fb, size_t i, const Coverage& coverage,
-                                     Diagnostics* diags) {
+                                     MapCache* cache, Diagnostics* diags) {
   const Object& o = s.objects[i];
   const Material& mat = o.material;
   const Light& light = s.lights.front();
@@ -413,7 +462,7 @@ std::optional<ObjectJob> BuildObject(const Scene& s, const BuildOptions& options
       !CompileShader(&job, diags))
     return std::nullopt;
   CropInputs(s, fb, mat, &job);
-  if (!BuildTextures(s, mat, gen.chain, key, &job, diags)) return std::nullopt;
+  if (!BuildTextures(s, mat, gen.chain, key, cache, &job, diags)) return std::nullopt;
   job.generated_phong = mat.shader.empty() && gen.use == power::ShaderUse::kPhong;
   for (int c = 0; c < 3; ++c) {
     job.ambient_product[c] = mat.ambient[c] * light.ambient[c];
@@ -436,12 +485,13 @@ std::optional<SceneJobs> BuildScene(const Scene& s, const BuildOptions& options,
   const Framebuffer fb = RasterizeScene(s, s.lights.front());
   const std::vector<Coverage> coverage = ObjectCoverage(fb, s.objects.size());
   out.owner = fb.owner;
+  MapCache cache;
   for (size_t i = 0; i < s.objects.size(); ++i) {
     if (coverage[i].covered == 0) {
       out.skipped.push_back(static_cast<int>(i));
       continue;
     }
-    auto job = BuildObject(s, options, fb, i, coverage[i], diags);
+    auto job = BuildObject(s, options, fb, i, coverage[i], &cache, diags);
     if (job) out.jobs.push_back(std::move(*job));
   }
   if (HasErrors(Diagnostics(diags->begin() + static_cast<long>(before), diags->end())))
