@@ -61,8 +61,9 @@ class RunCli : public ::testing::Test {
   }
   std::string Path(const std::string& name) const { return (m_dir / name).string(); }
 
-  Result Run(const std::vector<std::string>& args) const {
-    std::string cmd = Quote(PS1X_BINARY) + " run";
+  Result Run(const std::vector<std::string>& args) const { return Command("run", args); }
+  Result Command(const std::string& command, const std::vector<std::string>& args) const {
+    std::string cmd = Quote(PS1X_BINARY) + " " + command;
     for (const std::string& a : args) cmd += " " + Quote(a);
     fs::path out = m_dir / "stdout.txt", err = m_dir / "stderr.txt";
     cmd += " >" + Quote(out.string()) + " 2>" + Quote(err.string());
@@ -368,6 +369,53 @@ TEST_F(RunCli, Dump_WritesManifestAndRefusesExistingDir) {
   EXPECT_NE(r.err.find("--force"), std::string::npos) << r.err;
   r = Run({shader, "--size", "4x4", "--dump", dir, "--force", "--texture", "0=ramp"});
   EXPECT_EQ(r.rc, 0) << r.err;
+}
+
+// `ps1x render --dump`: each object's stage images cover its bounding rectangle, which its
+// manifest places in the frame; the JSON summary reports the same rectangle and the time split.
+TEST_F(RunCli, RenderDump_ObjectImagesCoverTheirFrameRect) {
+  std::string scene = Path("two.json");
+  std::ofstream(scene) << R"({"size": [40, 24], "lights": [{"direction": [0.4, 0.5, 1]}],
+    "objects": [
+      {"name": "left", "type": "sphere", "center": [-1.2, 0, 0], "segments": 16, "rings": 8,
+       "material": {"n": 16}},
+      {"name": "right", "type": "sphere", "center": [1.2, 0, 0], "segments": 16, "rings": 8,
+       "material": {"n": 32}}]})";
+  std::string dir = Path("dump");
+  Result r = Command("render", {scene, "--engine", "multipass", "--dump", dir, "--json"});
+  ASSERT_EQ(r.rc, 0) << r.err;
+  json summary = json::parse(r.out);
+  ASSERT_EQ(summary["objects"].size(), 2u);
+  for (const char* key : {"build", "inputs", "upload", "draw", "readback"})
+    EXPECT_TRUE(summary["phases_milliseconds"].contains(key)) << key;
+  EXPECT_TRUE(summary.contains("total_milliseconds"));
+  int left_right_edge = -1;
+  for (const auto& o : summary["objects"]) {
+    std::string folder =
+        fmt::format("{:02d}_{}", o["index"].get<int>(), o["name"].get<std::string>());
+    json m = json::parse(Slurp(fs::path(dir) / folder / "manifest.json"));
+    const auto rect = m["frame_rect"].get<std::vector<int>>();
+    ASSERT_EQ(rect.size(), 4u);
+    EXPECT_EQ(o["rect"].get<std::vector<int>>(), rect);
+    EXPECT_EQ(m["frame_size"], json::array({40, 24}));
+    // Inside the frame and smaller than it (two spheres side by side, neither spans it).
+    EXPECT_GE(rect[0], 0);
+    EXPECT_GE(rect[1], 0);
+    EXPECT_LE(rect[0] + rect[2], 40);
+    EXPECT_LE(rect[1] + rect[3], 24);
+    EXPECT_LT(rect[2], 40);
+    // The object owns at least its covered pixels, and they fit in the rectangle.
+    EXPECT_LE(o["covered_pixels"].get<int64_t>(), int64_t{rect[2]} * rect[3]);
+    if (o["name"] == "left") left_right_edge = rect[0] + rect[2];
+    if (o["name"] == "right") {
+      EXPECT_LE(left_right_edge, rect[0]);  // they do not overlap
+    }
+    std::string reason;
+    auto img = ReadImage((fs::path(dir) / folder / "final_r0.exr").string(), &reason);
+    ASSERT_TRUE(img) << reason;
+    EXPECT_EQ(img->width, rect[2]);
+    EXPECT_EQ(img->height, rect[3]);
+  }
 }
 
 // Issue 4 "Done when": `ps1x run --engine multipass|fused --dump DIR` on every fixture shader,
