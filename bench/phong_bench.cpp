@@ -23,6 +23,7 @@
 #include "gl/pass.h"
 #include "gl/program_cache.h"
 #include "gl/texture.h"
+#include "native_gl.h"
 #include "validate/validate.h"
 
 namespace ps1x::bench {
@@ -157,23 +158,6 @@ void main() {
 }
 )";
 
-struct NativeGl {
-  std::unique_ptr<gl::GlContext> context;
-  std::unique_ptr<gl::ProgramCache> cache;
-  std::unique_ptr<gl::PassRunner> runner;
-  std::string reason;
-  NativeGl() {
-    context = gl::CreateContext(gl::Backend::kOsMesa, &reason);
-    if (!context) return;
-    cache = std::make_unique<gl::ProgramCache>(*context);
-    runner = std::make_unique<gl::PassRunner>(*context, cache.get());
-  }
-  ~NativeGl() {
-    runner.reset();
-    cache.reset();
-  }
-};
-
 // One native frame: the maps and colour planes uploaded (maps filtered and wrapped by GL, as a
 // translator would bind them), one draw, r0 read back.
 void BM_Phong512_NativeFloatPass(benchmark::State& state) {
@@ -205,15 +189,7 @@ void BM_Phong512_NativeFloatPass(benchmark::State& state) {
     state.SkipWithError(why.c_str());
     return;
   }
-  const GladGLContext& gl = g.context->gl();
-  for (const auto& m : maps) {
-    gl.BindTexture(GL_TEXTURE_2D, m->id());
-    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
-    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_REPEAT);
-    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_REPEAT);
-  }
-  gl.BindTexture(GL_TEXTURE_2D, 0);
+  for (const auto& m : maps) LinearRepeat(*g.context, *m);
   gl::Pass pass;
   pass.program = program;
   pass.inputs = {{"ps_normal", maps[0].get(), false},

@@ -26,6 +26,7 @@
 #include "gl/pass.h"
 #include "gl/program_cache.h"
 #include "gl/texture.h"
+#include "native_gl.h"
 #include "scene/build.h"
 #include "scene/render.h"
 #include "scene/scene.h"
@@ -86,26 +87,20 @@ struct Phases {
 class NativeScene {
  public:
   explicit NativeScene(std::string* reason) {
-    m_context = gl::CreateContext(gl::Backend::kOsMesa, reason);
-    if (!m_context) return;
-    m_cache = std::make_unique<gl::ProgramCache>(*m_context);
-    m_runner = std::make_unique<gl::PassRunner>(*m_context, m_cache.get());
+    if (!m_gl.context) *reason = m_gl.reason;
   }
-  ~NativeScene() {
-    m_objects.clear();
-    m_runner.reset();
-    m_cache.reset();
-  }
-  bool ok() const { return m_context != nullptr; }
+  ~NativeScene() { m_objects.clear(); }  // textures before their context
+  bool ok() const { return m_gl.context != nullptr; }
 
   // One frame; false and a reason when a job is not a generated Phong material or GL fails.
   bool Render(const scene::SceneJobs& jobs, std::vector<glm::vec4>* image, Phases* t,
               std::string* reason) {
     const auto start = Clock::now();
     *t = {};
-    if (!m_context->MakeCurrent(reason)) return false;
+    if (!m_gl.context->MakeCurrent(reason)) return false;
     std::string log;
-    const gl::GlProgram* program = m_cache->Get(gl::FullScreenVertexShader(), kNativePhong, &log);
+    const gl::GlProgram* program =
+        m_gl.cache->Get(gl::FullScreenVertexShader(), kNativePhong, &log);
     if (!program) {
       *reason = log;
       return false;
@@ -126,15 +121,8 @@ class NativeScene {
   };
 
   std::unique_ptr<gl::FloatTexture> Make(int w, int h, bool map, std::string* reason) {
-    auto t = gl::FloatTexture::Create(*m_context, w, h, reason);
-    if (!t || !map) return t;
-    const GladGLContext& gl = m_context->gl();
-    gl.BindTexture(GL_TEXTURE_2D, t->id());
-    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
-    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_REPEAT);
-    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_REPEAT);
-    gl.BindTexture(GL_TEXTURE_2D, 0);
+    auto t = gl::FloatTexture::Create(*m_gl.context, w, h, reason);
+    if (t && map) LinearRepeat(*m_gl.context, *t);
     return t;
   }
 
@@ -204,7 +192,7 @@ class NativeScene {
     pass.outputs = {o.target.get()};
     pass.finish = true;
     double draw_ms = 0;
-    if (!m_runner->Run(pass, reason, &draw_ms)) return false;
+    if (!m_gl.runner->Run(pass, reason, &draw_ms)) return false;
     t->draw += draw_ms;
     phase = Clock::now();
     o.target->ReadInto(&o.back);
@@ -218,9 +206,7 @@ class NativeScene {
     return true;
   }
 
-  std::unique_ptr<gl::GlContext> m_context;
-  std::unique_ptr<gl::ProgramCache> m_cache;
-  std::unique_ptr<gl::PassRunner> m_runner;
+  NativeGl m_gl;
   std::vector<Object> m_objects;
 };
 
