@@ -260,7 +260,8 @@ bool EngineFrame(const scene::Scene& scene, const scene::SceneJobs& jobs, engine
 struct Report {
   std::string scene, renderer;
   int width = 0, height = 0, objects = 0, repeats = 0;
-  double build_ms = 0;  // the first build in the process (every fit computed once)
+  double build_ms = 0;       // the first build in the process (every fit computed once)
+  double build_warm_ms = 0;  // a second build: what is not the fits
   double native_max_error = 0;
   bool engines_identical = true;
   std::vector<Row> rows;
@@ -288,6 +289,7 @@ json ToJson(const Report& r) {
           {"repeats", r.repeats},
           {"renderer", r.renderer},
           {"build_ms", r.build_ms},
+          {"build_warm_ms", r.build_warm_ms},
           {"engines_bit_identical", r.engines_identical},
           {"native_max_error_vs_exact", r.native_max_error},
           {"rows", rows}};
@@ -296,7 +298,8 @@ json ToJson(const Report& r) {
 void Print(const Report& r) {
   fmt::print("{} at {}x{}, {} objects, {} repeats (medians, ms); {}\n", r.scene, r.width, r.height,
              r.objects, r.repeats, r.renderer);
-  fmt::print("build (first in the process, fits included): {:.1f} ms\n", r.build_ms);
+  fmt::print("build: {:.1f} ms the first in the process, {:.1f} ms again (fits memoized)\n",
+             r.build_ms, r.build_warm_ms);
   fmt::print("{:<12} {:>9} {:>8} {:>8} {:>8} {:>9} {:>8} {:>8} {:>9}\n", "engine", "render",
              "inputs", "upload", "draw", "readback", "counts", "compose", "cold");
   const Row* ref = nullptr;
@@ -365,6 +368,10 @@ int Main(int argc, char** argv) {
     return 2;
   }
   report.objects = static_cast<int>(jobs->jobs.size());
+  const auto warm_start = Clock::now();
+  Diagnostics warm_diags;
+  scene::BuildScene(*scene, {}, &warm_diags);  // every fit memoized now
+  report.build_warm_ms = MsSince(warm_start);
 
   engine::Session session(engine::BackendKind::kOsMesa);
   std::string why;

@@ -3,9 +3,12 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <map>
 #include <mutex>
+#include <system_error>
+#include <thread>
 #include <utility>
 #include <vector>
 
@@ -187,29 +190,66 @@ FitOutcome ComputeFit(double n, int m) {
   return out;
 }
 
-}  // namespace
-
 // A fit costs tens of thousands of long-double powers, and its callers ask for the same (n, m)
 // again and again (MaxN's root search per chain, each object of a scene, each texel value): the
 // outcome is a pure function of (n, m), so it is computed once per distinct pair per process.
 // The memo is bounded (root searches over n make many one-off values) and computed outside the
 // lock, so concurrent callers do not wait on each other's fits.
-FitOutcome Fit(double n, int m) {
-  constexpr size_t kMaxMemo = 1 << 16;
-  if (!std::isfinite(n)) return ComputeFit(n, m);  // NaN is no map key; refused at once anyway
-  static std::mutex mutex;
-  static std::map<std::pair<double, int>, FitOutcome> memo;
-  const auto key = std::make_pair(n, m);
-  {
-    std::lock_guard<std::mutex> lock(mutex);
-    auto it = memo.find(key);
-    if (it != memo.end()) return it->second;
+class FitMemo {
+ public:
+  std::optional<FitOutcome> Find(double n, int m) {
+    std::lock_guard<std::mutex> lock(m_mutex);
+    auto it = m_memo.find({n, m});
+    if (it == m_memo.end()) return std::nullopt;
+    return it->second;
   }
+  void Store(double n, int m, const FitOutcome& out) {
+    constexpr size_t kMaxMemo = 1 << 16;
+    std::lock_guard<std::mutex> lock(m_mutex);
+    if (m_memo.size() >= kMaxMemo) m_memo.clear();
+    m_memo.emplace(std::make_pair(n, m), out);
+  }
+
+ private:
+  std::mutex m_mutex;
+  std::map<std::pair<double, int>, FitOutcome> m_memo;
+};
+
+FitMemo& Memo() {
+  static FitMemo memo;
+  return memo;
+}
+
+}  // namespace
+
+FitOutcome Fit(double n, int m) {
+  if (!std::isfinite(n)) return ComputeFit(n, m);  // NaN is no map key; refused at once anyway
+  if (auto hit = Memo().Find(n, m)) return *hit;
   FitOutcome out = ComputeFit(n, m);
-  std::lock_guard<std::mutex> lock(mutex);
-  if (memo.size() >= kMaxMemo) memo.clear();
-  memo.emplace(key, out);
+  Memo().Store(n, m, out);
   return out;
+}
+
+void PrefetchFits(const std::vector<double>& ns, int m) {
+  std::vector<double> missing;
+  for (double n : ns)
+    if (std::isfinite(n) && !Memo().Find(n, m)) missing.push_back(n);
+  std::sort(missing.begin(), missing.end());
+  missing.erase(std::unique(missing.begin(), missing.end()), missing.end());
+  std::atomic<size_t> next{0};
+  auto work = [&] {
+    for (size_t i = next++; i < missing.size(); i = next++) Fit(missing[i], m);
+  };
+  // This thread works too: hardware_concurrency - 1 helpers, none for a single fit.
+  const size_t helpers = std::min<size_t>(std::max(1u, std::thread::hardware_concurrency()) - 1,
+                                          missing.size() > 1 ? missing.size() - 1 : 0);
+  std::vector<std::thread> pool;
+  try {
+    for (size_t t = 0; t < helpers; ++t) pool.emplace_back(work);
+  } catch (const std::system_error&) {  // no thread to be had: this one does the rest
+  }
+  work();
+  for (auto& t : pool) t.join();
 }
 
 double MaxErrorForSlope(double n, int m, double a) {

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <optional>
+#include <vector>
 
 #include "common/diagnostic.h"
 
@@ -31,8 +32,14 @@ struct FitOutcome {
   Diagnostics diagnostics;  // T001 bad n, T002 bad m, T003 n < m
 };
 
-// Never throws; every loop is capped. Errors are right to about 1e-12 (see fit.cpp).
+// Never throws; every loop is capped. Errors are right to about 1e-12 (see fit.cpp). Outcomes
+// are memoized per (n, m) for the process.
 FitOutcome Fit(double n, int m);
+
+// Computes the fits of every n of `ns` with this m that are not memoized yet, spread over the
+// machine's cores, so that a caller about to ask for many (a per-pixel search over n, a map's
+// distinct exponents) pays for them in parallel. Only a hint: Fit's results do not change.
+void PrefetchFits(const std::vector<double>& ns, int m);
 
 // Max |max(a x + 1 - a, 0)^m - x^n| over [0,1] for an arbitrary slope a (a >= 1 assumed by
 // nothing; any finite a works), evaluated the same dense way as Fit. For checking constants.

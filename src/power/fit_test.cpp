@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
 namespace ps1x::power {
 namespace {
@@ -44,6 +45,24 @@ TEST(Fit, LobesBalanced_AndCrossingAtK) {
     // The approximation equals x^n at k (the definition of k).
     long double at_k = Approximation(f.k, f.a, f.m);
     EXPECT_NEAR(static_cast<double>(at_k), std::pow(f.k, n), 1e-12) << n;
+  }
+}
+
+// Fits computed ahead on several threads are the fits: their lobes balance, the approximation
+// crosses x^n at k, and the error agrees with a brute-force scan; asking again gives the same.
+TEST(Fit, PrefetchedOnThreads_AreRightAndStable) {
+  const std::vector<double> ns = {20.5, 33.25, 47.0, 61.75, 20.5};  // a repeat is fitted once
+  PrefetchFits(ns, 4);
+  for (double n : ns) {
+    PowerFit f = MustFit(n, 4);
+    EXPECT_NEAR(f.left_error, f.right_error, 1e-12 + 1e-9 * f.max_error) << n;
+    EXPECT_NEAR(static_cast<double>(Approximation(f.k, f.a, f.m)), std::pow(f.k, n), 1e-12) << n;
+    EXPECT_NEAR(f.max_error, static_cast<double>(BruteForceMaxError(n, 4, f.a, 200000)),
+                1e-6 * f.max_error + 1e-9)
+        << n;
+    PowerFit again = MustFit(n, 4);
+    EXPECT_EQ(again.a, f.a);
+    EXPECT_EQ(again.max_error, f.max_error);
   }
 }
 

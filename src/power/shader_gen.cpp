@@ -134,6 +134,14 @@ const char* ShaderUseName(ShaderUse use) {
   return InfoOf(use).name;
 }
 
+std::vector<double> PerPixelExponents(double lo, double hi, double step) {
+  std::vector<double> ns;
+  for (double n = std::ceil(lo); n <= hi; n += step > 0 ? step : 1) ns.push_back(n);
+  if (ns.empty() || ns.front() != lo) ns.insert(ns.begin(), lo);
+  if (ns.back() != hi) ns.push_back(hi);
+  return ns;
+}
+
 std::optional<GeneratedShader> GeneratePowerShader(const ShaderOptions& o, Diagnostics* diags) {
   const Profile& p = o.profile;
   ModifierChain chain = o.chain.shifts.empty() ? UniformChain(o.m, 2) : o.chain;
@@ -204,11 +212,8 @@ std::optional<GeneratedShader> GeneratePowerShader(const ShaderOptions& o, Diagn
                         o.m, maxn->max_n, lo, hi));
       return std::nullopt;
     }
-    std::vector<double> ns;
-    const double step = o.n_step > 0 ? o.n_step : 1;
-    for (double n = std::ceil(lo); n <= hi; n += step) ns.push_back(n);
-    if (ns.empty() || ns.front() != lo) ns.insert(ns.begin(), lo);
-    if (ns.back() != hi) ns.push_back(hi);
+    const std::vector<double> ns = PerPixelExponents(lo, hi, o.n_step);
+    PrefetchFits(ns, o.m);
     auto q = o.optimize ? OptimizePerPixel(ns, chain, p, diags)
                         : OptimizePerPixel(ns, chain, p, diags, 0, 0);
     if (!q) return std::nullopt;

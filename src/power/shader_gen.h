@@ -59,6 +59,10 @@ struct GeneratedShader {
   double float_fit_quantized_error = 0;
 };
 
+// The exponents a per-pixel material is searched over: lo, every step from ceil(lo) up to hi,
+// and hi.
+std::vector<double> PerPixelExponents(double lo, double hi, double step);
+
 // T040 n outside [m, MaxN], T041 out of slots or stages, T042 version/profile/chain mismatch,
 // plus Fit's and MaxN's codes. Never throws.
 std::optional<GeneratedShader> GeneratePowerShader(const ShaderOptions& options,

@@ -15,6 +15,7 @@
 #include "common/atomic_file.h"
 #include "image/image_io.h"
 #include "power/chain.h"
+#include "power/fit.h"
 #include "power/shader_gen.h"
 #include "power/translate.h"
 #include "validate/validate.h"
@@ -361,6 +362,10 @@ std::optional<Texture> NormalExponentTexture(const Scene& s, const Material& mat
       for (int x = 0; x < size; ++x)
         em.n[static_cast<size_t>(y * size + x)] =
             job.exponents.At(x * job.exponents.size / size, y * job.exponents.size / size);
+    std::vector<float> distinct = em.n;  // a map holds few exponents (its facets)
+    std::sort(distinct.begin(), distinct.end());
+    distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
+    power::PrefetchFits(std::vector<double>(distinct.begin(), distinct.end()), chain.m());
     Diagnostics td;
     auto tr = power::TranslateTexture(em, chain, &td);
     if (!tr || tr->out_of_range > 0) {
