@@ -94,6 +94,7 @@ void BM_Phong512(benchmark::State& state) {
   engine::Session session(engine::BackendKind::kOsMesa);
   engine::RunRequest req{&p.program, &p.plan, p.profile, &p.inputs, {}};
   req.options.keep_stage_images = false;
+  req.statistics = false;  // a plain render: r0 alone (design.md decision 10)
   std::string why;
   auto cold = session.Run(engine, req, &why);  // compiles every program
   if (!cold) {

@@ -15,11 +15,11 @@ ivec4 ps_round(ps_wide n, int up, int down) {
 #if PS_NEAREST
   // 2N' + Q' = W (2 up (a W + b) + 2 down) + 2 up c, divided by 2Q' = W (4 down).
   n = ps_wide_normalize(ps_wide(2 * up * n.a, 2 * up * n.b + 2 * down, 2 * up * n.c));
-  return ps_floor_div(n.a * ps_W + n.b, 4 * down);
+  return ps_floor_div_exact(n.a * ps_W + n.b, 4 * down);
 #else
   // N' = W (up (a W + b)) + up c, divided by Q' = W (2 down).
   n = ps_wide_normalize(ps_wide(up * n.a, up * n.b, up * n.c));
-  return ps_floor_div(n.a * ps_W + n.b, 2 * down);
+  return ps_floor_div_exact(n.a * ps_W + n.b, 2 * down);
 #endif
 }
 

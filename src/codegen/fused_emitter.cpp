@@ -19,17 +19,17 @@ void AddUnique(std::vector<T>* list, const T& value) {
   if (std::find(list->begin(), list->end(), value) == list->end()) list->push_back(value);
 }
 
-// The index of the `phase` marker, or the instruction count.
 }  // namespace
 
 bool EmitFused(const Program& program, const Plan& plan, const Profile& profile, FusedShader* out,
-               std::string* why, const SamplerKeys* keys) {
+               std::string* why, const SamplerKeys* keys, bool statistics) {
   const int version = program.version.Number();
   const bool quantized = !profile.IsFloat();
   const char* type = quantized ? "ivec4" : "vec4";
   FusedShader fs;
   std::vector<Register> temps;  // registers some live stage writes: locals, starting at 0
   InstructionIo reads;
+  bool kills = false, depth = false;
   for (const Stage& stage : plan.stages) {
     if (!stage.live) continue;
     for (int i : stage.instructions) {
@@ -40,6 +40,8 @@ bool EmitFused(const Program& program, const Plan& plan, const Profile& profile,
       }
       CollectInstructionIo(program, i, &reads);
       if (WritesRegister(ins)) AddUnique(&temps, ins.dst->reg);
+      kills = kills || ins.op == Opcode::kTexkill;
+      depth = depth || ins.op == Opcode::kTexdepth || ins.op == Opcode::kTexm3x2depth;
     }
   }
   AddUnique(&temps, Register{RegFile::kTemp, 0});
@@ -67,8 +69,15 @@ bool EmitFused(const Program& program, const Plan& plan, const Profile& profile,
   for (const Register& r : temps) w.Line("{} {} = {}(0);", type, RegisterName(r), type);
   for (const Register& r : zeros) w.Line("{} {} = {}(0);", type, RegisterName(r), type);
   w.Line("vec4 state = vec4(0.0);");
-  w.Line("ivec4 sat_count = ivec4(0);");
-  w.Line("ivec4 clip_count = ivec4(0);");
+  if (statistics) {
+    fs.saturated_output = fs.outputs++;
+    fs.clipped_output = fs.outputs++;
+    w.Line("ivec4 sat_count = ivec4(0);");
+    w.Line("ivec4 clip_count = ivec4(0);");
+  }
+  // Depth is reported with statistics only, but a program whose depth is its only use of an
+  // input must still read it: the engine binds every input of io (design.md decision 4).
+  if (kills || depth) fs.state_output = fs.outputs++;
   const size_t boundary = PhaseBoundary(program);
   bool alpha_lost = false;
   auto lose_alpha = [&]() {
@@ -112,15 +121,19 @@ bool EmitFused(const Program& program, const Plan& plan, const Profile& profile,
     }
     // flags is 1 saturated + 2 clipped per written channel (a pair's halves write disjoint
     // channels), so each stage adds at most 1 to each count.
-    w.Line("sat_count += flags - 2 * (flags / 2);");
-    w.Line("clip_count += flags / 2;");
+    if (statistics) {
+      w.Line("sat_count += flags - 2 * (flags / 2);");
+      w.Line("clip_count += flags / 2;");
+    }
     w.Close();
   }
   if (!alpha_lost && boundary < program.instructions.size()) lose_alpha();
   w.Line("gl_FragData[{}] = vec4(r0);", kFusedR0);
-  w.Line("gl_FragData[{}] = vec4(sat_count);", kFusedSaturated);
-  w.Line("gl_FragData[{}] = vec4(clip_count);", kFusedClipped);
-  w.Line("gl_FragData[{}] = state;", kFusedState);
+  if (statistics) {
+    w.Line("gl_FragData[{}] = vec4(sat_count);", fs.saturated_output);
+    w.Line("gl_FragData[{}] = vec4(clip_count);", fs.clipped_output);
+  }
+  if (fs.state_output >= 0) w.Line("gl_FragData[{}] = state;", fs.state_output);
   w.Close();
   fs.fragment = gl::FragmentPrelude(profile) + w.text();
   *out = std::move(fs);

@@ -14,12 +14,8 @@
 
 namespace ps1x::codegen {
 
-// gl_FragData of the fused program.
-inline constexpr int kFusedR0 = 0;         // final r0 (counts; reals under `float`)
-inline constexpr int kFusedSaturated = 1;  // per channel: how many stages saturated it here
-inline constexpr int kFusedClipped = 2;    // per channel: how many stages clipped it here
-inline constexpr int kFusedState = 3;      // (killed, depth, has depth, 0)
-inline constexpr int kFusedOutputs = 4;
+// gl_FragData of the fused program: r0 always first; the others only where FusedShader says.
+inline constexpr int kFusedR0 = 0;  // final r0 (counts; reals under `float`)
 // `float` profile only: a vec4 uniform the engine sets to (1, 1, 1, 1).
 inline constexpr char kFusedOneUniform[] = "ps_one";
 
@@ -27,18 +23,25 @@ struct FusedShader {
   std::string fragment;  // complete text, FragmentPrelude(profile) included
   // What to bind, as for a stage (stage_emitter.h StageInterface): input register textures
   // (v#: registers no live stage writes; unwritten r#/t# read as 0 without a texture), constants,
-  // bem matrices, TC planes, images and texbem state. io.outputs is empty: the outputs are the
-  // kFused* above. io.state_output is kFusedState when a stage reads the state texture (never:
-  // the state starts at 0 in the program), so it stays -1.
+  // bem matrices, TC planes, images and texbem state. io.outputs is empty: the outputs are
+  // kFusedR0 and the *_output below. io.state_output (a state texture read) stays -1: the
+  // state starts at 0 in the program.
   StageInterface io;
+  // Further gl_FragData, -1 when not written (design.md decision 10): per channel, how many
+  // stages saturated / clipped it here (statistics only), and (killed, depth, has depth, 0)
+  // (when a live stage kills or writes depth).
+  int saturated_output = -1;
+  int clipped_output = -1;
+  int state_output = -1;
+  int outputs = 1;  // gl_FragData written
 };
 
 // Expects a validated program and its plan; runs the live stages in order, the ps.1.4 phase
-// included. Summing kFusedSaturated / kFusedClipped over the covered pixels gives the run's
+// included. Summing saturated_output / clipped_output over the covered pixels gives the run's
 // totals exactly; the per-stage split is multipass's job. false and a reason when an
-// instruction cannot be emitted.
+// instruction cannot be emitted. `statistics` false: r0 (and the kill/depth state) alone.
 bool EmitFused(const Program& program, const Plan& plan, const Profile& profile, FusedShader* out,
-               std::string* why, const SamplerKeys* keys = nullptr);
+               std::string* why, const SamplerKeys* keys = nullptr, bool statistics = true);
 
 // The earlier name; the same as EmitFused.
 bool EmitFusedArithmetic(const Program& program, const Plan& plan, const Profile& profile,

@@ -120,7 +120,13 @@ int64_t NarrowBound(const Instruction& ins, int version, const Profile& profile)
 
 bool UsesNarrowInts(const Instruction& ins, int version, const Profile& profile) {
   const int64_t bound = NarrowBound(ins, version, profile);
-  return bound >= 0 && bound < (int64_t{1} << 31);
+  if (bound < 0 || bound >= (int64_t{1} << 31)) return false;
+  // glsl/int.glsl ps_floor_div divides by a reciprocal: exact while the quotient stays below
+  // 2^20. ps_nround divides by 4 down W (nearest) or 2 down W (truncate), down >= 1.
+  const int64_t divisor = (profile.rounding == Rounding::kNearest ? 4 : 2) * 2 *
+                          int64_t{profile.grid_denominator} *
+                          (ins.shift < 0 ? int64_t{1} << -ins.shift : 1);
+  return bound / divisor < (int64_t{1} << 20);
 }
 
 // The order of docs/arithmetic.md (see instruction_emitter.h).

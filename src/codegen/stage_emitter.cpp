@@ -52,7 +52,7 @@ void ReadInputs(GlslWriter* w, const StageInterface& io, const Profile& profile)
 }
 
 bool EmitStage(const Program& program, const Stage& stage, const Profile& profile, StageShader* out,
-               std::string* why, const SamplerKeys* keys) {
+               std::string* why, const SamplerKeys* keys, bool statistics) {
   const int version = program.version.Number();
   StageInterface io;
   InstructionIo reads;
@@ -83,8 +83,9 @@ bool EmitStage(const Program& program, const Stage& stage, const Profile& profil
   // A register whose channels are not all written keeps the rest: read its old value.
   for (size_t i = 0; i < io.outputs.size(); ++i)
     if (written[i] != kMaskAll) AddUnique(&io.textures, io.outputs[i]);
-  io.flags_output = static_cast<int>(io.outputs.size());
-  if (reads.state) io.state_output = io.flags_output + 1;
+  int next = static_cast<int>(io.outputs.size());
+  if (statistics) io.flags_output = next++;
+  if (reads.state) io.state_output = next;
 
   const bool quantized = !profile.IsFloat();
   GlslWriter w;
@@ -113,7 +114,7 @@ bool EmitStage(const Program& program, const Stage& stage, const Profile& profil
   }
   for (size_t i = 0; i < io.outputs.size(); ++i)
     w.Line("gl_FragData[{}] = {}_out;", i, RegisterName(io.outputs[i]));
-  w.Line("gl_FragData[{}] = vec4(flags);", io.flags_output);
+  if (io.flags_output >= 0) w.Line("gl_FragData[{}] = vec4(flags);", io.flags_output);
   if (io.state_output >= 0) w.Line("gl_FragData[{}] = state;", io.state_output);
   w.Close();
   out->fragment = gl::FragmentPrelude(profile) + w.text();

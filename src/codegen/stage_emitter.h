@@ -35,7 +35,8 @@ struct StageInterface {
   std::vector<int> luminance;
   // gl_FragData[i] is outputs[i]'s new value, every channel (unwritten ones copied).
   std::vector<Register> outputs;
-  // gl_FragData[flags_output]: per channel, 1 saturated + 2 clipped, for written channels.
+  // gl_FragData[flags_output]: per channel, 1 saturated + 2 clipped, for written channels;
+  // -1 when statistics were not asked for (design.md decision 10).
   int flags_output = -1;
   // texkill / depth stages: the state texture kStateSampler (killed, depth, has depth, 0) is
   // read, and its new value is gl_FragData[state_output]; -1 when the stage does not touch it.
@@ -50,8 +51,9 @@ struct StageShader {
 // Expects a validated program and a stage of its plan (arithmetic or texture). false and a
 // reason for an instruction it cannot emit.
 // `keys` (optional): the sampler state baked into texture stages (texture_emitter.h).
+// `statistics` false: no flags output, only the registers (and the state) the stage writes.
 bool EmitStage(const Program& program, const Stage& stage, const Profile& profile, StageShader* out,
-               std::string* why, const SamplerKeys* keys = nullptr);
+               std::string* why, const SamplerKeys* keys = nullptr, bool statistics = true);
 
 // Shared with the fused emitter: the uniform declarations of `io`'s inputs (registers,
 // constants, bem, TC, images, texbem, state), and main()'s first statements reading them into

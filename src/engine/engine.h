@@ -32,6 +32,10 @@ struct RunRequest {
   const Profile* profile = nullptr;
   const ShaderInputs* inputs = nullptr;
   ReferenceOptions options;  // trace pixel (reference only), keep stage images
+  // Clip/saturate counts and depth (design.md decision 10). false: a plain render; the GL
+  // engines write and read back r0 alone (and the kill state, which r0 depends on), and the
+  // result's totals, stage counts and depth stay empty. The reference computes them anyway.
+  bool statistics = true;
 };
 
 // Where a GL run's wall time went (zero for the reference). Draws are finished (glFinish)

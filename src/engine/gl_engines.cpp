@@ -406,6 +406,193 @@ void Finish(const CpuInputs& in, const std::vector<glm::vec4>& r0,
   }
 }
 
+// What the fused and multipass sequences share in one run.
+struct RunContext {
+  GlEngines::State& s;
+  const RunRequest& r;
+  const CpuInputs& in;
+  RunTextures& run;
+  GlTimes& times;
+  RunResult& res;
+  const codegen::SamplerKeys& keys;
+  std::string* reason;
+  bool has_kill = false;
+  bool has_depth = false;  // a live stage writes depth and statistics were asked for
+  std::string vertex = gl::FullScreenVertexShader();
+
+  bool Draw(const gl::Pass& pass, double* ms = nullptr) {
+    Stopwatch sw(&times.draw_ms);
+    return s.runner->Run(pass, reason, ms);
+  }
+  const std::vector<glm::vec4>& ReadInto(const gl::FloatTexture& t,
+                                         std::vector<glm::vec4>* buffer) {
+    Stopwatch sw(&times.readback_ms);
+    t.ReadInto(buffer);
+    return *buffer;
+  }
+  const gl::GlProgram* Program(const std::string& fragment, const std::string& what) {
+    std::string log;
+    const gl::GlProgram* p = s.cache->Get(vertex, fragment, &log);
+    if (!p) *reason = fmt::format("{}: {}", what, log);
+    return p;
+  }
+  // `count` register-sized targets from the pool, appended to pass->outputs.
+  bool Targets(size_t count, gl::Pass* pass, std::vector<std::unique_ptr<gl::FloatTexture>>* out) {
+    for (size_t i = 0; i < count; ++i) {
+      out->push_back(s.Take(in.width, in.height, reason));
+      if (!out->back()) return false;
+      pass->outputs.push_back(out->back().get());
+    }
+    return true;
+  }
+};
+
+// The fused engine: one pass, then r0 (and what was asked for) read back.
+bool RunFused(RunContext& c) {
+  codegen::FusedShader fused;
+  if (!codegen::EmitFused(*c.r.program, *c.r.plan, *c.r.profile, &fused, c.reason, &c.keys,
+                          c.r.statistics))
+    return false;
+  gl::Pass pass;
+  pass.program = c.Program(fused.fragment, "fused program");
+  if (!pass.program) return false;
+  c.res.fused_glsl = fused.fragment;
+  pass.finish = true;
+  if (!c.run.Bind(fused.io, &pass, c.reason)) return false;
+  pass.uniforms.push_back({codegen::kFusedOneUniform, glm::vec4(1)});
+  std::vector<std::unique_ptr<gl::FloatTexture>> outputs;
+  if (!c.Targets(static_cast<size_t>(fused.outputs), &pass, &outputs) || !c.Draw(pass))
+    return false;
+  GlEngines::State& s = c.s;
+  const auto output = [&](int index) { return outputs[static_cast<size_t>(index)].get(); };
+  if (fused.saturated_output >= 0) {
+    c.ReadInto(*output(fused.saturated_output), &s.saturated);
+    c.ReadInto(*output(fused.clipped_output), &s.clipped);
+    Stopwatch sw(&c.times.counts_ms);
+    SumCounts(s.saturated, c.in.covered, &c.res.totals.saturated);
+    SumCounts(s.clipped, c.in.covered, &c.res.totals.clipped);
+  }
+  if (fused.state_output >= 0) c.ReadInto(*output(fused.state_output), &s.state);
+  const auto& r0 = c.ReadInto(*output(codegen::kFusedR0), &s.plane);
+  Stopwatch sw(&c.times.counts_ms);
+  Finish(c.in, r0, fused.state_output >= 0 ? &s.state : nullptr, c.has_kill, c.has_depth, &c.res);
+  for (auto& t : outputs) s.Give(std::move(t));
+  return true;
+}
+
+// ps1x-reference.md 2.5: every r#.a is 0 after `phase`: one copy pass per r# held.
+bool RunPhaseCopies(RunContext& c) {
+  const gl::GlProgram* p = c.Program(
+      gl::FragmentPrelude(*c.r.profile) + std::string(gl::GlslFile("phase.frag")), "phase");
+  if (!p) return false;
+  for (const Register& reg : c.run.Temps()) {
+    auto target = c.s.Take(c.in.width, c.in.height, c.reason);
+    if (!target) return false;
+    gl::Pass pass;
+    pass.program = p;
+    pass.inputs.push_back({"ps_src", c.run.Register(reg, c.reason)});
+    pass.outputs.push_back(target.get());
+    if (!c.Draw(pass)) return false;
+    c.run.Replace(reg, std::move(target));
+  }
+  return true;
+}
+
+// A stage's written register as the reference shows it: the written channels of covered
+// pixels, 0 elsewhere.
+RegisterImage StageImage(RunContext& c, const Stage& stage, const Register& reg,
+                         const gl::FloatTexture& t) {
+  const Program& program = *c.r.program;
+  RegisterImage im;
+  im.reg = reg;
+  im.mask = 0;
+  for (int index : stage.instructions) {
+    const Instruction& ins = program.instructions[static_cast<size_t>(index)];
+    if (codegen::WritesRegister(ins) && ins.dst->reg == reg)
+      im.mask |= codegen::WrittenMask(ins, program.version.Number());
+  }
+  im.width = c.in.width;
+  im.height = c.in.height;
+  {
+    Stopwatch sw(&c.times.readback_ms);
+    im.values = t.Read();
+  }
+  for (size_t px = 0; px < im.values.size(); ++px)
+    for (int ch = 0; ch < 4; ++ch)
+      if (!c.in.covered[px] || !(im.mask >> ch & 1)) im.values[px][ch] = 0;
+  return im;
+}
+
+// One live stage of the multipass engine: its pass, its counts (with statistics), its images
+// (when kept); its outputs become the registers' current textures.
+bool RunStage(RunContext& c, const Stage& stage) {
+  codegen::StageShader shader;
+  if (!codegen::EmitStage(*c.r.program, stage, *c.r.profile, &shader, c.reason, &c.keys,
+                          c.r.statistics))
+    return false;
+  gl::Pass pass;
+  pass.program = c.Program(shader.fragment, fmt::format("stage {}", stage.index));
+  if (!pass.program) return false;
+  pass.finish = true;
+  if (!c.run.Bind(shader.io, &pass, c.reason)) return false;
+  const StageInterface& io = shader.io;
+  const size_t count =
+      io.outputs.size() + (io.flags_output >= 0 ? 1 : 0) + (io.state_output >= 0 ? 1 : 0);
+  std::vector<std::unique_ptr<gl::FloatTexture>> outputs;
+  if (!c.Targets(count, &pass, &outputs)) return false;
+  StageResult sr;
+  sr.stage = stage.index;
+  sr.instructions = stage.instructions;
+  sr.glsl = shader.fragment;
+  if (!c.Draw(pass, &sr.milliseconds)) return false;
+  if (io.flags_output >= 0) {
+    const auto& flags = c.ReadInto(*outputs[static_cast<size_t>(io.flags_output)], &c.s.flags);
+    Stopwatch sw(&c.times.counts_ms);
+    AddFlags(flags, c.in.covered, &sr.counts);
+    c.s.Give(std::move(outputs[static_cast<size_t>(io.flags_output)]));
+  }
+  for (size_t i = 0; i < io.outputs.size(); ++i) {
+    if (c.r.options.keep_stage_images)
+      sr.written.push_back(StageImage(c, stage, io.outputs[i], *outputs[i]));
+    c.run.Replace(io.outputs[i], std::move(outputs[i]));
+  }
+  if (io.state_output >= 0)
+    c.run.ReplaceState(std::move(outputs[static_cast<size_t>(io.state_output)]));
+  for (size_t ch = 0; ch < 4; ++ch) {
+    c.res.totals.saturated[ch] += sr.counts.saturated[ch];
+    c.res.totals.clipped[ch] += sr.counts.clipped[ch];
+  }
+  c.res.stages.push_back(std::move(sr));
+  return true;
+}
+
+// The multipass engine: one pass per live stage (and the phase copies), then r0 read back.
+bool RunMultipass(RunContext& c) {
+  const size_t boundary = PhaseBoundary(*c.r.program);
+  bool alpha_lost = false;
+  for (const Stage& stage : c.r.plan->stages) {
+    if (!stage.live) continue;
+    if (!alpha_lost && !stage.instructions.empty() &&
+        static_cast<size_t>(stage.instructions[0]) > boundary) {
+      alpha_lost = true;
+      if (!RunPhaseCopies(c)) return false;
+    }
+    if (!RunStage(c, stage)) return false;
+  }
+  std::vector<glm::vec4>& r0 = c.s.plane;
+  if (c.run.HasRegister({RegFile::kTemp, 0}))
+    c.ReadInto(*c.run.Register({RegFile::kTemp, 0}, c.reason), &r0);
+  else
+    r0.assign(c.in.covered.size(), glm::vec4(0));
+  const bool state = c.run.HasState() && (c.has_kill || c.has_depth);
+  if (state) c.ReadInto(*c.run.State(c.reason), &c.s.state);
+  Stopwatch sw(&c.times.counts_ms);
+  if (!alpha_lost && boundary < c.r.program->instructions.size())
+    for (glm::vec4& v : r0) v.w = 0;
+  Finish(c.in, r0, state ? &c.s.state : nullptr, c.has_kill, c.has_depth, &c.res);
+  return true;
+}
+
 }  // namespace
 
 GlEngines::GlEngines(BackendKind backend) : m_backend(backend) {}
@@ -472,37 +659,15 @@ std::optional<RunOutput> GlEngines::Run(EngineKind engine, const RunRequest& req
   const gl::CompileStats before = s.cache->stats();
   RunOutput out;
   CheckPhaseAlpha(*r.program, &out.diagnostics);  // the reference's warnings, from the text
-  GlTimes& times = out.gl_times;
   CpuInputs in;
   {
-    Stopwatch sw(&times.inputs_ms);
+    Stopwatch sw(&out.gl_times.inputs_ms);
     in = ConvertInputs(r);
   }
-  const Program& program = *r.program;
-  const Plan& plan = *r.plan;
-  const int version = program.version.Number();
-  const bool has_kill = HasOp(program, plan, IsKill);
-  const bool has_depth = HasOp(program, plan, IsDepth);
-  const std::string vertex = gl::FullScreenVertexShader();
   RunResult& res = out.result;
   res.width = in.width;
   res.height = in.height;
   res.grid_denominator = profile.grid_denominator;
-  RunTextures run(&s, r, in, &times);
-  auto draw = [&](const gl::Pass& pass, double* ms = nullptr) {
-    Stopwatch sw(&times.draw_ms);
-    return s.runner->Run(pass, reason, ms);
-  };
-  auto read = [&](const gl::FloatTexture& t) {
-    Stopwatch sw(&times.readback_ms);
-    return t.Read();
-  };
-  auto read_into = [&](const gl::FloatTexture& t,
-                       std::vector<glm::vec4>* buffer) -> const std::vector<glm::vec4>& {
-    Stopwatch sw(&times.readback_ms);
-    t.ReadInto(buffer);
-    return *buffer;
-  };
   // The sampler state of every stage, baked into the texture stages' text (texture_emitter.h).
   codegen::SamplerKeys keys{};
   for (size_t m = 0; m < keys.size(); ++m) {
@@ -514,134 +679,11 @@ std::optional<RunOutput> GlEngines::Run(EngineKind engine, const RunRequest& req
                    : b.texture.type == TextureType::kVolume ? 2
                                                             : 0;
   }
-
-  auto program_for = [&](const std::string& fragment,
-                         const std::string& what) -> const gl::GlProgram* {
-    std::string log;
-    const gl::GlProgram* p = s.cache->Get(vertex, fragment, &log);
-    if (!p) *reason = fmt::format("{}: {}", what, log);
-    return p;
-  };
-
-  if (engine == EngineKind::kFused) {
-    codegen::FusedShader fused;
-    if (!codegen::EmitFused(program, plan, profile, &fused, reason, &keys)) return std::nullopt;
-    const gl::GlProgram* p = program_for(fused.fragment, "fused program");
-    if (!p) return std::nullopt;
-    res.fused_glsl = fused.fragment;
-    gl::Pass pass;
-    pass.program = p;
-    pass.finish = true;
-    if (!run.Bind(fused.io, &pass, reason)) return std::nullopt;
-    pass.uniforms.push_back({codegen::kFusedOneUniform, glm::vec4(1)});
-    std::array<std::unique_ptr<gl::FloatTexture>, codegen::kFusedOutputs> outputs;
-    for (auto& t : outputs) {
-      t = s.Take(in.width, in.height, reason);
-      if (!t) return std::nullopt;
-      pass.outputs.push_back(t.get());
-    }
-    if (!draw(pass)) return std::nullopt;
-    const auto& sat = read_into(*outputs[codegen::kFusedSaturated], &s.saturated);
-    const auto& clip = read_into(*outputs[codegen::kFusedClipped], &s.clipped);
-    const auto& state = read_into(*outputs[codegen::kFusedState], &s.state);
-    const auto& r0 = read_into(*outputs[codegen::kFusedR0], &s.plane);
-    Stopwatch sw(&times.counts_ms);
-    SumCounts(sat, in.covered, &res.totals.saturated);
-    SumCounts(clip, in.covered, &res.totals.clipped);
-    Finish(in, r0, &state, has_kill, has_depth, &res);
-    for (auto& t : outputs) s.Give(std::move(t));
-  } else {
-    const size_t boundary = PhaseBoundary(program);
-    bool alpha_lost = false;
-    for (const Stage& stage : plan.stages) {
-      if (!stage.live) continue;
-      if (!alpha_lost && !stage.instructions.empty() &&
-          static_cast<size_t>(stage.instructions[0]) > boundary) {
-        // ps1x-reference.md 2.5: every r#.a is 0 after `phase`: one copy pass per r# held.
-        alpha_lost = true;
-        const gl::GlProgram* p = program_for(
-            gl::FragmentPrelude(profile) + std::string(gl::GlslFile("phase.frag")), "phase");
-        if (!p) return std::nullopt;
-        for (const Register& reg : run.Temps()) {
-          auto target = s.Take(in.width, in.height, reason);
-          if (!target) return std::nullopt;
-          gl::Pass pass;
-          pass.program = p;
-          pass.inputs.push_back({"ps_src", run.Register(reg, reason)});
-          pass.outputs.push_back(target.get());
-          if (!draw(pass)) return std::nullopt;
-          run.Replace(reg, std::move(target));
-        }
-      }
-      codegen::StageShader shader;
-      if (!codegen::EmitStage(program, stage, profile, &shader, reason, &keys)) return std::nullopt;
-      const gl::GlProgram* p = program_for(shader.fragment, fmt::format("stage {}", stage.index));
-      if (!p) return std::nullopt;
-      gl::Pass pass;
-      pass.program = p;
-      pass.finish = true;
-      if (!run.Bind(shader.io, &pass, reason)) return std::nullopt;
-      const size_t count = shader.io.outputs.size() + 1 + (shader.io.state_output >= 0 ? 1 : 0);
-      std::vector<std::unique_ptr<gl::FloatTexture>> outputs;
-      for (size_t i = 0; i < count; ++i) {
-        outputs.push_back(s.Take(in.width, in.height, reason));
-        if (!outputs.back()) return std::nullopt;
-        pass.outputs.push_back(outputs.back().get());
-      }
-      StageResult sr;
-      sr.stage = stage.index;
-      sr.instructions = stage.instructions;
-      sr.glsl = shader.fragment;
-      if (!draw(pass, &sr.milliseconds)) return std::nullopt;
-      const auto& flags =
-          read_into(*outputs[static_cast<size_t>(shader.io.flags_output)], &s.flags);
-      {
-        Stopwatch sw(&times.counts_ms);
-        AddFlags(flags, in.covered, &sr.counts);
-      }
-      for (size_t i = 0; i < shader.io.outputs.size(); ++i) {
-        const Register& reg = shader.io.outputs[i];
-        if (r.options.keep_stage_images) {
-          uint8_t mask = 0;
-          for (int index : stage.instructions) {
-            const Instruction& ins = program.instructions[static_cast<size_t>(index)];
-            if (codegen::WritesRegister(ins) && ins.dst->reg == reg)
-              mask |= codegen::WrittenMask(ins, version);
-          }
-          RegisterImage im;
-          im.reg = reg;
-          im.mask = mask;
-          im.width = in.width;
-          im.height = in.height;
-          im.values = read(*outputs[i]);
-          // The reference's images hold the written channels of covered pixels, 0 elsewhere.
-          for (size_t px = 0; px < im.values.size(); ++px)
-            for (int c = 0; c < 4; ++c)
-              if (!in.covered[px] || !(mask >> c & 1)) im.values[px][c] = 0;
-          sr.written.push_back(std::move(im));
-        }
-        run.Replace(reg, std::move(outputs[i]));
-      }
-      if (shader.io.state_output >= 0)
-        run.ReplaceState(std::move(outputs[static_cast<size_t>(shader.io.state_output)]));
-      s.Give(std::move(outputs[static_cast<size_t>(shader.io.flags_output)]));
-      for (size_t c = 0; c < 4; ++c) {
-        res.totals.saturated[c] += sr.counts.saturated[c];
-        res.totals.clipped[c] += sr.counts.clipped[c];
-      }
-      res.stages.push_back(std::move(sr));
-    }
-    std::vector<glm::vec4>& r0 = s.plane;
-    if (run.HasRegister({RegFile::kTemp, 0}))
-      read_into(*run.Register({RegFile::kTemp, 0}, reason), &r0);
-    else
-      r0.assign(in.covered.size(), glm::vec4(0));
-    if (run.HasState()) read_into(*run.State(reason), &s.state);
-    Stopwatch sw(&times.counts_ms);
-    if (!alpha_lost && boundary < program.instructions.size())
-      for (glm::vec4& v : r0) v.w = 0;
-    Finish(in, r0, run.HasState() ? &s.state : nullptr, has_kill, has_depth, &res);
-  }
+  RunTextures run(&s, r, in, &out.gl_times);
+  RunContext c{s, r, in, run, out.gl_times, res, keys, reason};
+  c.has_kill = HasOp(*r.program, *r.plan, IsKill);
+  c.has_depth = r.statistics && HasOp(*r.program, *r.plan, IsDepth);
+  if (!(engine == EngineKind::kFused ? RunFused(c) : RunMultipass(c))) return std::nullopt;
   const gl::CompileStats& after = s.cache->stats();
   out.programs_compiled = after.compiles - before.compiles;
   out.compile_milliseconds = after.cold_ms - before.cold_ms;

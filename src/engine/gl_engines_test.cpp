@@ -276,6 +276,54 @@ TEST(GlEngines, EveryFixture_EveryProfile_MultipassFusedReferenceIdentical) {
   EXPECT_GT(shaders, 40);
 }
 
+// design.md decision 10: a plain render (no statistics) gives the reference's r0 and kills,
+// bit for bit, and reports no counts and no depth. Every fixture under its default profile.
+TEST(GlEngines, EveryFixture_PlainRender_R0AndKillsIdentical_NoStatistics) {
+  Session session(TestBackend());
+  int runs = 0, with_kill = 0;
+  std::vector<std::pair<std::string, std::string>> shaders;  // name, text
+  for (const auto& path : FixtureShaders())
+    shaders.emplace_back(path.filename().string(), ReadText(path));
+  // No fixture kills: a texkill whose negative coordinates discard some pixels.
+  shaders.emplace_back("texkill", "ps.1.1\ntex t0\ntexkill t1\nmul r0, t0, v0\n");
+  for (const auto& [name_of_shader, text] : shaders) {
+    ParseResult parsed = Parse(text, name_of_shader);
+    if (!parsed.program) continue;
+    const Profile& profile = DefaultProfileFor(parsed.program->version.Number());
+    auto c = Check(text, &profile);
+    if (!c) continue;
+    SCOPED_TRACE(name_of_shader);
+    const ShaderInputs in = MakeInputs(c->program, 29);
+    RunRequest request{&c->program, &c->plan, &profile, &in, {}};
+    std::string reason;
+    auto ref = session.Run(EngineKind::kReference, request, &reason);
+    ASSERT_TRUE(ref) << reason;
+    request.statistics = false;
+    request.options.keep_stage_images = false;
+    for (EngineKind kind : {EngineKind::kMultipass, EngineKind::kFused}) {
+      const std::string name(EngineName(kind));
+      auto gl = session.Run(kind, request, &reason);
+      ASSERT_TRUE(gl) << name << ": " << reason;
+      EXPECT_EQ(CompareImages(name + " r0", ref->result.r0.values, gl->result.r0.values, kMaskAll),
+                0);
+      EXPECT_EQ(gl->result.killed, ref->result.killed) << name;
+      EXPECT_TRUE(gl->result.depth.empty()) << name;
+      const std::array<int64_t, 4> none{};
+      EXPECT_EQ(gl->result.totals.clipped, none) << name;
+      EXPECT_EQ(gl->result.totals.saturated, none) << name;
+      for (const StageResult& st : gl->result.stages) {
+        EXPECT_EQ(st.counts.clipped, none) << name;
+        EXPECT_TRUE(st.written.empty()) << name;
+      }
+      ++runs;
+    }
+    const auto& k = ref->result.killed;
+    with_kill += std::count(k.begin(), k.end(), 1) > 0;
+  }
+  EXPECT_GT(runs, 40);
+  EXPECT_GT(with_kill, 0);  // the kill state still reaches r0 without statistics
+}
+
 // ---- Random valid programs: propose random instructions from the opcode table, keep those the
 // validator accepts (the program so far plus the proposal must be valid).
 class Generator {
