@@ -23,6 +23,7 @@
 #include "common/atomic_file.h"
 #include "engine/dump.h"
 #include "engine/engine.h"
+#include "engine/gl_engines.h"
 #include "image/contact_sheet.h"
 #include "image/image_io.h"
 #include "image/register_dump.h"
@@ -64,6 +65,30 @@ std::optional<engine::RunOutput> RunEngine(const RunOptions& o, const Program& p
       out->trace = ref->trace;
   }
   return out;
+}
+
+// A size whose estimated memory exceeds what the machine has is refused before anything is
+// allocated (engine/gl_engines.h EstimatedRunBytes); empty when it fits.
+std::string CheckMemory(const RunOptions& o, const Program& program, const Plan& plan,
+                        const Profile& profile, unsigned color_mask, unsigned texcoord_mask) {
+  engine::RunRequest request;
+  request.program = &program;
+  request.plan = &plan;
+  request.profile = &profile;
+  ShaderInputs size;
+  size.pixels.width = o.width;
+  size.pixels.height = o.height;
+  request.inputs = &size;
+  request.options.keep_stage_images = !o.dump.empty();
+  const int planes = __builtin_popcount(color_mask) + __builtin_popcount(texcoord_mask);
+  const uint64_t need =
+      engine::EstimatedRunBytes(*engine::ParseEngine(EngineName(o.engine)), request, planes);
+  const uint64_t have = engine::AvailableBytes();
+  if (have == 0 || need <= have) return {};
+  return fmt::format(
+      "--size {}x{}: the {} engine needs about {} MB here, the machine has {} MB "
+      "available",
+      o.width, o.height, EngineName(o.engine), need >> 20, have >> 20);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -322,6 +347,9 @@ int RunCommand(const RunFlags& flags) {
   const Plan plan = MakePlan(program);
   unsigned color_mask = 0, texcoord_mask = 0;
   PlaneMasks(program, &color_mask, &texcoord_mask);
+  if (std::string why = CheckMemory(o, program, plan, *profile, color_mask, texcoord_mask);
+      !why.empty())
+    return UsageError(why);
   FillPixelInputs(o, color_mask, texcoord_mask, &o.inputs.pixels);
 
   std::optional<engine::RunOutput> out = RunEngine(o, program, plan, *profile, &reason);

@@ -70,8 +70,7 @@ bool EmitFused(const Program& program, const Plan& plan, const Profile& profile,
   for (const Register& r : zeros) w.Line("{} {} = {}(0);", type, RegisterName(r), type);
   w.Line("vec4 state = vec4(0.0);");
   if (statistics) {
-    fs.saturated_output = fs.outputs++;
-    fs.clipped_output = fs.outputs++;
+    fs.counts_output = fs.outputs++;
     w.Line("ivec4 sat_count = ivec4(0);");
     w.Line("ivec4 clip_count = ivec4(0);");
   }
@@ -129,10 +128,7 @@ bool EmitFused(const Program& program, const Plan& plan, const Profile& profile,
   }
   if (!alpha_lost && boundary < program.instructions.size()) lose_alpha();
   w.Line("gl_FragData[{}] = vec4(r0);", kFusedR0);
-  if (statistics) {
-    w.Line("gl_FragData[{}] = vec4(sat_count);", fs.saturated_output);
-    w.Line("gl_FragData[{}] = vec4(clip_count);", fs.clipped_output);
-  }
+  if (statistics) w.Line("gl_FragData[{}] = vec4(sat_count + 256 * clip_count);", fs.counts_output);
   if (fs.state_output >= 0) w.Line("gl_FragData[{}] = state;", fs.state_output);
   w.Close();
   fs.fragment = gl::FragmentPrelude(profile) + w.text();

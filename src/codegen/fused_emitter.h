@@ -28,16 +28,16 @@ struct FusedShader {
   // state starts at 0 in the program.
   StageInterface io;
   // Further gl_FragData, -1 when not written (design.md decision 10): per channel, how many
-  // stages saturated / clipped it here (statistics only), and (killed, depth, has depth, 0)
-  // (when a live stage kills or writes depth).
-  int saturated_output = -1;
-  int clipped_output = -1;
+  // stages saturated it here + 256 x how many clipped it (statistics only; a program has fewer
+  // than 256 stages), and (killed, depth, has depth, 0) (when a live stage kills or writes
+  // depth).
+  int counts_output = -1;
   int state_output = -1;
   int outputs = 1;  // gl_FragData written
 };
 
 // Expects a validated program and its plan; runs the live stages in order, the ps.1.4 phase
-// included. Summing saturated_output / clipped_output over the covered pixels gives the run's
+// included. Summing counts_output over the covered pixels gives the run's
 // totals exactly; the per-stage split is multipass's job. false and a reason when an
 // instruction cannot be emitted. `statistics` false: r0 (and the kill/depth state) alone.
 bool EmitFused(const Program& program, const Plan& plan, const Profile& profile, FusedShader* out,

@@ -5,6 +5,9 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
+#include <cinttypes>
+#include <cstdio>
+#include <cstring>
 #include <map>
 #include <vector>
 
@@ -81,19 +84,6 @@ CpuInputs ConvertInputs(const RunRequest& r) {
   return out;
 }
 
-// v# as counts; a missing colour is white (issue 3 run contract).
-void ColorPlane(const RunRequest& r, int index, std::vector<glm::vec4>* out) {
-  const PixelInputs& px = r.inputs->pixels;
-  const size_t n = static_cast<size_t>(px.width) * static_cast<size_t>(px.height);
-  const auto& plane = px.color[static_cast<size_t>(index)];
-  const ref::ColorTable value(*r.profile);
-  out->resize(n);
-  const size_t given = std::min(plane.size(), n);
-  if (given > 0) value.Convert(&plane[0].x, 4 * given, &(*out)[0].x);
-  const float white = static_cast<float>(value(1.0f));
-  std::fill(out->begin() + static_cast<std::ptrdiff_t>(given), out->end(), glm::vec4(white));
-}
-
 // TC(k) as floats; a missing set is (u, v, 0, 1) at the pixel centre, as the reference has it
 // (the same float operations, once per column and row).
 void TexcoordPlane(const std::vector<glm::vec4>& plane, int width, int height,
@@ -136,6 +126,34 @@ class Stopwatch {
   std::chrono::steady_clock::time_point m_start;
 };
 
+// Rows per band of a converted upload: a 4096-wide band is 4 MB, not a frame-sized buffer.
+constexpr int kBandPixels = 1 << 18;
+
+// v# as counts, uploaded band by band; a missing colour is white (issue 3 run contract).
+// `inputs_ms` gets the conversion, `upload_ms` the uploads.
+void UploadColorPlane(const RunRequest& r, int index, gl::FloatTexture* t,
+                      std::vector<glm::vec4>* band, GlTimes* times) {
+  const PixelInputs& px = r.inputs->pixels;
+  const size_t w = static_cast<size_t>(px.width);
+  const auto& plane = px.color[static_cast<size_t>(index)];
+  const ref::ColorTable value(*r.profile);
+  const float white = static_cast<float>(value(1.0f));
+  const int rows = std::max(1, kBandPixels / px.width);
+  for (int y = 0; y < px.height; y += rows) {
+    const int count = std::min(rows, px.height - y);
+    const size_t first = static_cast<size_t>(y) * w, size = static_cast<size_t>(count) * w;
+    {
+      Stopwatch sw(&times->inputs_ms);
+      band->resize(size);
+      const size_t given = plane.size() > first ? std::min(plane.size() - first, size) : 0;
+      if (given > 0) value.Convert(&plane[first].x, 4 * given, &(*band)[0].x);
+      std::fill(band->begin() + static_cast<std::ptrdiff_t>(given), band->end(), glm::vec4(white));
+    }
+    Stopwatch sw(&times->upload_ms);
+    t->UploadRows(y, count, band->data());
+  }
+}
+
 struct Image {
   std::unique_ptr<gl::FloatTexture> texture;
   glm::vec4 size{1}, mode{0}, is_signed{0};
@@ -152,7 +170,7 @@ struct GlEngines::State {
   std::map<std::pair<int, int>, std::unique_ptr<gl::FloatTexture>> default_texcoords;
   // Frame-sized buffers reused by every run (uploads, flags and state read back): a fresh 4 MB
   // vector per read costs its page faults, more than the copy.
-  std::vector<glm::vec4> plane, flags, saturated, clipped, state;
+  std::vector<glm::vec4> plane, flags, state;
 
   std::unique_ptr<gl::FloatTexture> Take(int w, int h, std::string* reason) {
     for (size_t i = 0; i < pool.size(); ++i) {
@@ -189,12 +207,7 @@ class RunTextures {
       t = m_s->Take(m_w, m_h, reason);
       if (!t) return nullptr;
       if (reg.file == RegFile::kColor) {
-        {
-          Stopwatch sw(&m_times->inputs_ms);
-          ColorPlane(m_r, reg.index, &m_s->plane);
-        }
-        Stopwatch sw(&m_times->upload_ms);
-        t->Upload(m_s->plane);
+        UploadColorPlane(m_r, reg.index, t.get(), &m_s->plane, m_times);
       } else if (!Clear(t.get(), reason)) {
         return nullptr;
       }
@@ -202,6 +215,13 @@ class RunTextures {
     return t.get();
   }
   bool HasRegister(const ps1x::Register& reg) const { return m_registers.count(Key(reg)) > 0; }
+  // A register no later stage reads: its texture goes back to the pool for the next outputs.
+  void Release(const ps1x::Register& reg) {
+    auto it = m_registers.find(Key(reg));
+    if (it == m_registers.end()) return;
+    m_s->Give(std::move(it->second));
+    m_registers.erase(it);
+  }
   void Replace(const ps1x::Register& reg, std::unique_ptr<gl::FloatTexture> t) {
     auto& slot = m_registers[Key(reg)];
     m_s->Give(std::move(slot));
@@ -215,12 +235,27 @@ class RunTextures {
   }
 
   gl::FloatTexture* Texcoord(int k, std::string* reason) {
-    const auto& given = m_r.inputs->pixels.texcoord[static_cast<size_t>(k)];
+    const auto& planes = m_r.inputs->pixels.texcoord;
+    const auto& given = planes[static_cast<size_t>(k)];
+    const size_t n = static_cast<size_t>(m_w) * static_cast<size_t>(m_h);
+    // A set given in full and equal to one already uploaded shares its texture (callers often
+    // fill every set with the same plane).
+    if (given.size() == n)
+      for (const auto& [j, t] : m_texcoords)
+        if (planes[static_cast<size_t>(j)].size() == n &&
+            std::memcmp(planes[static_cast<size_t>(j)].data(), given.data(),
+                        n * sizeof(glm::vec4)) == 0)
+          return t.get();
     auto& t = given.empty() ? m_s->default_texcoords[{m_w, m_h}] : m_texcoords[k];
     if (!t) {
       t = given.empty() ? gl::FloatTexture::Create(*m_s->context, m_w, m_h, reason)
                         : m_s->Take(m_w, m_h, reason);
       if (!t) return nullptr;
+      if (given.size() == n) {
+        Stopwatch sw(&m_times->upload_ms);
+        t->Upload(given);
+        return t.get();
+      }
       {
         Stopwatch sw(&m_times->inputs_ms);
         TexcoordPlane(given, m_w, m_h, &m_s->plane);
@@ -328,23 +363,29 @@ class RunTextures {
   std::unique_ptr<gl::FloatTexture> m_state;
 };
 
-// Per channel, over the covered pixels: flags 1 = saturated, 2 = clipped (a stage's flags
-// output).
-// Written without branches so that the compiler vectorizes it: it runs once per stage.
-// counts[c] += the sum of per-pixel counts (small integers held as floats) over covered pixels.
-void SumCounts(const std::vector<glm::vec4>& plane, const std::vector<uint8_t>& covered,
-               std::array<int64_t, 4>* counts) {
+// The fused statistics output: per pixel and channel, saturated + 256 clipped (stage counts,
+// each below 256: codegen/fused_emitter.h). Summed over the covered pixels into `counts`.
+// Written without branches so that the compiler vectorizes it.
+void AddPackedCounts(const std::vector<glm::vec4>& plane, const std::vector<uint8_t>& covered,
+                     ChannelCounts* counts) {
   if (plane.empty()) return;
   const float* f = &plane[0][0];
   const size_t n = std::min(plane.size(), covered.size());
   for (size_t block = 0; block < n; block += 1u << 20) {  // int32 sums cannot overflow
-    std::array<int32_t, 4> s{};
+    std::array<int32_t, 4> s{}, k{};
     const size_t end = std::min(n, block + (1u << 20));
     for (size_t i = block; i < end; ++i) {
       const int32_t keep = covered[i] != 0;
-      for (size_t c = 0; c < 4; ++c) s[c] += keep * static_cast<int32_t>(f[4 * i + c]);
+      for (size_t c = 0; c < 4; ++c) {
+        const auto v = keep * static_cast<int32_t>(f[4 * i + c]);
+        s[c] += v & 255;
+        k[c] += v >> 8;
+      }
     }
-    for (size_t c = 0; c < 4; ++c) (*counts)[c] += s[c];
+    for (size_t c = 0; c < 4; ++c) {
+      counts->saturated[c] += s[c];
+      counts->clipped[c] += k[c];
+    }
   }
 }
 
@@ -386,23 +427,27 @@ bool IsDepth(Opcode op) {
   return op == Opcode::kTexdepth || op == Opcode::kTexm3x2depth;
 }
 
-// r0, killed and depth from the final images: the background where uncovered or killed.
-void Finish(const CpuInputs& in, const std::vector<glm::vec4>& r0,
-            const std::vector<glm::vec4>* state, bool has_kill, bool has_depth, RunResult* res) {
+// killed and depth from the final state; res->r0 holds the final r0 as read back and gets
+// the background where uncovered or killed.
+void Finish(const CpuInputs& in, const std::vector<glm::vec4>* state, bool has_kill, bool has_depth,
+            RunResult* res) {
   const size_t n = in.covered.size();
   res->r0.reg = Register{RegFile::kTemp, 0};
   res->r0.mask = kMaskAll;
   res->r0.width = in.width;
   res->r0.height = in.height;
-  res->r0.values.assign(n, in.background);
+  std::vector<glm::vec4>& r0 = res->r0.values;
   if (has_kill) res->killed.assign(n, 0);
   if (has_depth) res->depth.assign(n, 0.0f);
   for (size_t i = 0; i < n; ++i) {
-    if (!in.covered[i]) continue;
+    if (!in.covered[i]) {
+      r0[i] = in.background;
+      continue;
+    }
     const bool killed = state && (*state)[i].x > 0.5f;
     if (has_kill && killed) res->killed[i] = 1;
     if (has_depth && state && (*state)[i].z > 0.5f) res->depth[i] = (*state)[i].y;
-    if (!killed) res->r0.values[i] = r0[i];
+    if (killed) r0[i] = in.background;
   }
 }
 
@@ -465,17 +510,15 @@ bool RunFused(RunContext& c) {
     return false;
   GlEngines::State& s = c.s;
   const auto output = [&](int index) { return outputs[static_cast<size_t>(index)].get(); };
-  if (fused.saturated_output >= 0) {
-    c.ReadInto(*output(fused.saturated_output), &s.saturated);
-    c.ReadInto(*output(fused.clipped_output), &s.clipped);
+  if (fused.counts_output >= 0) {
+    const auto& counts = c.ReadInto(*output(fused.counts_output), &s.flags);
     Stopwatch sw(&c.times.counts_ms);
-    SumCounts(s.saturated, c.in.covered, &c.res.totals.saturated);
-    SumCounts(s.clipped, c.in.covered, &c.res.totals.clipped);
+    AddPackedCounts(counts, c.in.covered, &c.res.totals);
   }
   if (fused.state_output >= 0) c.ReadInto(*output(fused.state_output), &s.state);
-  const auto& r0 = c.ReadInto(*output(codegen::kFusedR0), &s.plane);
+  c.ReadInto(*output(codegen::kFusedR0), &c.res.r0.values);
   Stopwatch sw(&c.times.counts_ms);
-  Finish(c.in, r0, fused.state_output >= 0 ? &s.state : nullptr, c.has_kill, c.has_depth, &c.res);
+  Finish(c.in, fused.state_output >= 0 ? &s.state : nullptr, c.has_kill, c.has_depth, &c.res);
   for (auto& t : outputs) s.Give(std::move(t));
   return true;
 }
@@ -525,11 +568,7 @@ RegisterImage StageImage(RunContext& c, const Stage& stage, const Register& reg,
 
 // One live stage of the multipass engine: its pass, its counts (with statistics), its images
 // (when kept); its outputs become the registers' current textures.
-bool RunStage(RunContext& c, const Stage& stage) {
-  codegen::StageShader shader;
-  if (!codegen::EmitStage(*c.r.program, stage, *c.r.profile, &shader, c.reason, &c.keys,
-                          c.r.statistics))
-    return false;
+bool RunStage(RunContext& c, const Stage& stage, const codegen::StageShader& shader) {
   gl::Pass pass;
   pass.program = c.Program(shader.fragment, fmt::format("stage {}", stage.index));
   if (!pass.program) return false;
@@ -567,19 +606,37 @@ bool RunStage(RunContext& c, const Stage& stage) {
 }
 
 // The multipass engine: one pass per live stage (and the phase copies), then r0 read back.
+// Registers held are only those a later stage reads (and r0): each register's texture goes
+// back to the pool after its last reader, so the textures alive are about those of two
+// consecutive stages, not of the whole program.
 bool RunMultipass(RunContext& c) {
-  const size_t boundary = PhaseBoundary(*c.r.program);
-  bool alpha_lost = false;
+  std::vector<const Stage*> stages;
+  std::vector<codegen::StageShader> shaders;
+  std::map<int, size_t> last_read;  // Key(register) -> index of its last reading stage
   for (const Stage& stage : c.r.plan->stages) {
     if (!stage.live) continue;
+    shaders.emplace_back();
+    if (!codegen::EmitStage(*c.r.program, stage, *c.r.profile, &shaders.back(), c.reason, &c.keys,
+                            c.r.statistics))
+      return false;
+    for (const Register& reg : shaders.back().io.textures) last_read[Key(reg)] = stages.size();
+    stages.push_back(&stage);
+  }
+  const size_t boundary = PhaseBoundary(*c.r.program);
+  bool alpha_lost = false;
+  for (size_t i = 0; i < stages.size(); ++i) {
+    const Stage& stage = *stages[i];
     if (!alpha_lost && !stage.instructions.empty() &&
         static_cast<size_t>(stage.instructions[0]) > boundary) {
       alpha_lost = true;
       if (!RunPhaseCopies(c)) return false;
     }
-    if (!RunStage(c, stage)) return false;
+    if (!RunStage(c, stage, shaders[i])) return false;
+    for (const auto& [key, last] : last_read)
+      if (last == i && key != Key({RegFile::kTemp, 0}))
+        c.run.Release({static_cast<RegFile>(key / 16), key % 16});
   }
-  std::vector<glm::vec4>& r0 = c.s.plane;
+  std::vector<glm::vec4>& r0 = c.res.r0.values;
   if (c.run.HasRegister({RegFile::kTemp, 0}))
     c.ReadInto(*c.run.Register({RegFile::kTemp, 0}, c.reason), &r0);
   else
@@ -589,11 +646,57 @@ bool RunMultipass(RunContext& c) {
   Stopwatch sw(&c.times.counts_ms);
   if (!alpha_lost && boundary < c.r.program->instructions.size())
     for (glm::vec4& v : r0) v.w = 0;
-  Finish(c.in, r0, state ? &c.s.state : nullptr, c.has_kill, c.has_depth, &c.res);
+  Finish(c.in, state ? &c.s.state : nullptr, c.has_kill, c.has_depth, &c.res);
   return true;
 }
 
 }  // namespace
+
+uint64_t EstimatedRunBytes(EngineKind engine, const RunRequest& r, int input_planes) {
+  const uint64_t pixels = static_cast<uint64_t>(std::max(r.inputs->pixels.width, 0)) *
+                          static_cast<uint64_t>(std::max(r.inputs->pixels.height, 0));
+  // Frame-sized planes: the inputs, the result's r0 and one readback buffer, plus the coverage
+  // bytes.
+  uint64_t planes = static_cast<uint64_t>(std::max(input_planes, 0)) + 2;
+  codegen::InstructionIo io;
+  size_t written = 0;  // registers a live stage writes, counted once per stage
+  for (const Stage& st : r.plan->stages) {
+    if (!st.live) continue;
+    for (int i : st.instructions) {
+      codegen::CollectInstructionIo(*r.program, i, &io);
+      const Instruction& ins = r.program->instructions[static_cast<size_t>(i)];
+      if (ins.dst && codegen::WritesRegister(ins)) {
+        ++written;
+        if (std::find(io.registers.begin(), io.registers.end(), ins.dst->reg) == io.registers.end())
+          io.registers.push_back(ins.dst->reg);
+      }
+    }
+  }
+  const uint64_t colors = static_cast<uint64_t>(
+      std::count_if(io.registers.begin(), io.registers.end(),
+                    [](const Register& reg) { return reg.file == RegFile::kColor; }));
+  const uint64_t texcoords = io.texcoords.size();
+  if (engine == EngineKind::kFused)  // registers are locals; targets r0, counts, state
+    planes += colors + texcoords + 1 + (r.statistics ? 1 : 0) + (io.state ? 1 : 0);
+  if (engine == EngineKind::kMultipass) {
+    // Every register's texture, and the outputs of a stage (two registers, flags, state).
+    planes += io.registers.size() + texcoords + 4;
+    if (r.options.keep_stage_images) planes += written;
+  }
+  if (engine == EngineKind::kReference && r.options.keep_stage_images) planes += written;
+  return kEstimatedBaseBytes + pixels * (16 * planes + 1);
+}
+
+uint64_t AvailableBytes() {
+  std::FILE* f = std::fopen("/proc/meminfo", "r");
+  if (!f) return 0;
+  char line[256];
+  uint64_t kb = 0;
+  while (std::fgets(line, sizeof line, f))
+    if (std::sscanf(line, "MemAvailable: %" SCNu64 " kB", &kb) == 1) break;
+  std::fclose(f);
+  return kb * 1024;
+}
 
 GlEngines::GlEngines(BackendKind backend) : m_backend(backend) {}
 GlEngines::~GlEngines() {

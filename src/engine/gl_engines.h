@@ -8,6 +8,7 @@
 // or saturated each channel, summed on the CPU).
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <string>
@@ -15,6 +16,16 @@
 #include "engine/engine.h"
 
 namespace ps1x::engine {
+
+// The memory a run of `engine` at width x height needs, estimated before anything is
+// allocated: the caller's `input_planes` full-frame planes (16 bytes a pixel each), the
+// engine's frame-sized buffers and, for the GL engines, its RGBA32F textures (llvmpipe keeps
+// them in host memory), above kEstimatedBaseBytes for the process itself. An upper bound, for
+// refusing a size the machine cannot hold.
+inline constexpr uint64_t kEstimatedBaseBytes = uint64_t{160} << 20;
+uint64_t EstimatedRunBytes(EngineKind engine, const RunRequest& request, int input_planes);
+// What this machine can give a process now (MemAvailable of /proc/meminfo); 0 when unknown.
+uint64_t AvailableBytes();
 
 class GlEngines {
  public:

@@ -5,6 +5,8 @@
 // (2D ramps and checkers, cube maps, volumes, signed bump maps) so that every texture op runs,
 // and for randomly generated valid programs (fixed seed; the failing program is printed).
 // Sizes are not powers of two.
+#include "engine/gl_engines.h"
+
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
@@ -322,6 +324,35 @@ TEST(GlEngines, EveryFixture_PlainRender_R0AndKillsIdentical_NoStatistics) {
   }
   EXPECT_GT(runs, 40);
   EXPECT_GT(with_kill, 0);  // the kill state still reaches r0 without statistics
+}
+
+// The memory estimate that refuses impossible sizes, counted by hand for one small program:
+// `tex t0` reads TC(0), `mul r0, t0, v0` reads v0; the caller holds two input planes.
+TEST(GlEngines, EstimatedRunBytes_HandCountedPlanes) {
+  auto c = Check("ps.1.1\ntex t0\nmul r0, t0, v0\n", &DefaultProfileFor(11));
+  ASSERT_TRUE(c);
+  ShaderInputs in;
+  in.pixels.width = 1000;
+  in.pixels.height = 300;
+  RunRequest request{&c->program, &c->plan, &DefaultProfileFor(11), &in, {}};
+  request.options.keep_stage_images = false;
+  const uint64_t pixels = 300000, plane = 16 * pixels, coverage = pixels;
+  // CPU: 2 inputs + r0 + a readback buffer. Fused GL: v0, TC(0), r0 and counts targets.
+  EXPECT_EQ(EstimatedRunBytes(EngineKind::kFused, request, 2),
+            kEstimatedBaseBytes + 4 * plane + 4 * plane + coverage);
+  // Multipass GL: t0, v0, r0 textures, TC(0), and one stage's four outputs.
+  EXPECT_EQ(EstimatedRunBytes(EngineKind::kMultipass, request, 2),
+            kEstimatedBaseBytes + 4 * plane + 8 * plane + coverage);
+  // With the stage images kept: one per written register per stage (t0, r0).
+  request.options.keep_stage_images = true;
+  EXPECT_EQ(EstimatedRunBytes(EngineKind::kMultipass, request, 2),
+            kEstimatedBaseBytes + 4 * plane + 10 * plane + coverage);
+  // A plain fused render drops the counts target.
+  request.options.keep_stage_images = false;
+  request.statistics = false;
+  EXPECT_EQ(EstimatedRunBytes(EngineKind::kFused, request, 2),
+            kEstimatedBaseBytes + 4 * plane + 3 * plane + coverage);
+  EXPECT_GT(AvailableBytes(), uint64_t{0});  // Linux: /proc/meminfo
 }
 
 // ---- Random valid programs: propose random instructions from the opcode table, keep those the

@@ -43,6 +43,12 @@ bool FloatTexture::Upload(const std::vector<glm::vec4>& texels) {
   return true;
 }
 
+void FloatTexture::UploadRows(int y, int rows, const glm::vec4* texels) {
+  m_gl->BindTexture(GL_TEXTURE_2D, m_id);
+  m_gl->TexSubImage2D(GL_TEXTURE_2D, 0, 0, y, m_width, rows, GL_RGBA, GL_FLOAT, texels);
+  m_gl->BindTexture(GL_TEXTURE_2D, 0);
+}
+
 bool FloatTexture::Fill(const glm::vec4& value) {
   return Upload(
       std::vector<glm::vec4>(static_cast<size_t>(m_width) * static_cast<size_t>(m_height), value));

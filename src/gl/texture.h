@@ -28,6 +28,9 @@ class FloatTexture {
 
   // width * height texels, row-major from row 0; false (nothing uploaded) on a size mismatch.
   bool Upload(const std::vector<glm::vec4>& texels);
+  // Rows [y, y + rows) from `texels` (rows * width of them): a caller converting a frame band
+  // by band needs no frame-sized staging buffer.
+  void UploadRows(int y, int rows, const glm::vec4* texels);
   bool Fill(const glm::vec4& value);
   std::vector<glm::vec4> Read() const;
   // The same into *out, reusing its storage (a caller reading every frame saves the
