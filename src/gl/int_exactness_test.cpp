@@ -4,7 +4,11 @@
 #include <gtest/gtest.h>
 
 #include <cstdint>
+#include <cstdlib>
+#include <iterator>
 #include <random>
+#include <string>
+#include <vector>
 
 #include "gl/gl_test_util.h"
 #include "profile/profile.h"
@@ -71,6 +75,99 @@ TEST(IntExactness, Glsl120Int_Is32BitExact_PastFloatPrecision) {
   }
   // The random cases must really reach beyond float's exact integers.
   EXPECT_GT(past_float, 1000);
+}
+
+// glsl/int.glsl ps_floor_div(ivec4, int): floor(n / d) by a reciprocal multiply and one integer
+// correction, claimed exact for d > 0, |n / d| < 2^20 and |n| + 2d < 2^31. Adversarial cases at
+// that contract's edges - exact multiples, one below and one above them (where a float estimate
+// lands on the wrong side), negative n, the largest quotients - for the grids' divisors, each
+// passed at run time (a uniform-like texel) and as a constant (folded reciprocal), against an
+// int64 floor division written here.
+constexpr int kConstDivisors[] = {1, 2, 3, 7, 255, 256, 510, 1020, 2040, 4080, 8160, 16320, 65536};
+
+std::string FloorDivProbe() {
+  std::string s =
+      "uniform sampler2D ps_in;\n"
+      "void main() {\n"
+      "  ivec4 v = ps_fetch_counts(ps_in);\n"
+      "  ivec4 n = ivec4(v.x * 4096 + v.y);\n"
+      "  ivec4 q_run = ps_floor_div(n, v.z);\n"
+      "  ivec4 q_const = ivec4(0);\n";
+  for (size_t i = 0; i < std::size(kConstDivisors); ++i)
+    s += "  if (v.w == " + std::to_string(i) + ") q_const = ps_floor_div(n, " +
+         std::to_string(kConstDivisors[i]) + ");\n";
+  s += "  ivec4 a = ps_floor_div_exact(q_run, 4096);\n"
+       "  ivec4 b = ps_floor_div_exact(q_const, 4096);\n"
+       "  gl_FragData[0] = vec4(float(a.x), float(q_run.x - 4096 * a.x), float(b.x),\n"
+       "                        float(q_const.x - 4096 * b.x));\n"
+       "}\n";
+  return s;
+}
+
+int64_t FloorDiv64(int64_t n, int64_t d) {
+  int64_t q = n / d;
+  if (n % d != 0 && (n < 0) != (d < 0)) --q;
+  return q;
+}
+
+TEST(IntExactness, FloorDivByReciprocal_ExactAtMultiplesAndNeighbours_UpToQuotient2To20) {
+  GlHarness h;
+  ASSERT_NE(h.context, nullptr) << h.reason;
+  struct DivCase {
+    int64_t n;
+    int divisor_index;
+  };
+  std::vector<DivCase> cases;
+  std::mt19937 rng(1320);
+  const int64_t qmax = (int64_t{1} << 20) - 1;
+  for (int di = 0; di < static_cast<int>(std::size(kConstDivisors)); ++di) {
+    const int64_t d = kConstDivisors[di];
+    std::uniform_int_distribution<int64_t> any_q(-qmax, qmax);
+    std::vector<int64_t> qs = {0, 1, -1, 2, -2, qmax, -qmax, qmax - 1, -qmax + 1, 4095, -4097};
+    for (int r = 0; r < 80; ++r) qs.push_back(any_q(rng));
+    for (int64_t q : qs)
+      for (int64_t off : {int64_t{0}, int64_t{1}, int64_t{-1}, d - 1, d / 2}) {
+        const int64_t n = q * d + off;
+        if (std::llabs(n) >= qmax * d || std::llabs(n) + 2 * d >= (int64_t{1} << 31)) continue;
+        cases.push_back({n, di});
+      }
+  }
+  const int w = 64;
+  while (cases.size() % w != 0) cases.push_back({0, 0});
+  const int hgt = static_cast<int>(cases.size()) / w;
+  std::vector<glm::vec4> in;
+  for (const DivCase& c : cases) {
+    const int64_t hi = FloorDiv64(c.n, 4096);
+    in.push_back({static_cast<float>(hi), static_cast<float>(c.n - 4096 * hi),
+                  static_cast<float>(kConstDivisors[c.divisor_index]),
+                  static_cast<float>(c.divisor_index)});
+  }
+  auto input = h.Texture(w, hgt, in);
+  auto out = h.Texture(w, hgt);
+  std::string log;
+  const GlProgram* program =
+      h.cache->Get(FullScreenVertexShader(),
+                   FragmentPrelude(*FindBuiltinProfile("nv2x")) + FloorDivProbe(), &log);
+  ASSERT_NE(program, nullptr) << log;
+  Pass pass;
+  pass.program = program;
+  pass.inputs = {{"ps_in", input.get()}};
+  pass.outputs = {out.get()};
+  std::string why;
+  ASSERT_TRUE(h.runner->Run(pass, &why)) << why;
+  const auto got = out->Read();
+  int past_float = 0;
+  for (size_t i = 0; i < cases.size(); ++i) {
+    const int64_t d = kConstDivisors[cases[i].divisor_index];
+    const int64_t q = FloorDiv64(cases[i].n, d);
+    const int64_t run = int64_t{static_cast<int64_t>(got[i][0])} * 4096 + int64_t(got[i][1]);
+    const int64_t folded = int64_t{static_cast<int64_t>(got[i][2])} * 4096 + int64_t(got[i][3]);
+    ASSERT_EQ(run, q) << "n=" << cases[i].n << " d=" << d << " (divisor at run time)";
+    ASSERT_EQ(folded, q) << "n=" << cases[i].n << " d=" << d << " (constant divisor)";
+    past_float += std::llabs(cases[i].n) > (int64_t{1} << 24);
+  }
+  EXPECT_GT(cases.size(), 3000u);
+  EXPECT_GT(past_float, 500);  // numerators a float cannot hold exactly
 }
 
 }  // namespace
