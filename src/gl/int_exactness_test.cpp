@@ -22,6 +22,23 @@ struct IntCase {
   int32_t a, b, c, d;
 };
 
+// One pass of `program` over a w x h texture `ps_in`; its output read back (empty on failure).
+std::vector<glm::vec4> RunProbe(GlHarness* h, const GlProgram* program, int w, int hgt,
+                                const std::vector<glm::vec4>& in) {
+  auto input = h->Texture(w, hgt, in);
+  auto out = h->Texture(w, hgt);
+  Pass pass;
+  pass.program = program;
+  pass.inputs = {{"ps_in", input.get()}};
+  pass.outputs = {out.get()};
+  std::string why;
+  if (!h->runner->Run(pass, &why)) {
+    ADD_FAILURE() << why;
+    return {};
+  }
+  return out->Read();
+}
+
 TEST(IntExactness, Glsl120Int_Is32BitExact_PastFloatPrecision) {
   GlHarness h;
   ASSERT_NE(h.context, nullptr) << h.reason;
@@ -46,18 +63,11 @@ TEST(IntExactness, Glsl120Int_Is32BitExact_PastFloatPrecision) {
   for (const IntCase& ic : cases)
     in.push_back({static_cast<float>(ic.a), static_cast<float>(ic.b), static_cast<float>(ic.c),
                   static_cast<float>(ic.d)});
-  auto input = h.Texture(w, hgt, in);
-  auto out = h.Texture(w, hgt);
   const GlProgram* program =
       h.Program(FragmentPrelude(*FindBuiltinProfile("r200")), "test_int.frag");
   ASSERT_NE(program, nullptr);
-  Pass pass;
-  pass.program = program;
-  pass.inputs = {{"ps_in", input.get()}};
-  pass.outputs = {out.get()};
-  std::string why;
-  ASSERT_TRUE(h.runner->Run(pass, &why)) << why;
-  const auto got = out->Read();
+  const auto got = RunProbe(&h, program, w, hgt, in);
+  ASSERT_EQ(got.size(), cases.size());
 
   int past_float = 0;
   for (size_t i = 0; i < cases.size(); ++i) {
@@ -142,20 +152,13 @@ TEST(IntExactness, FloorDivByReciprocal_ExactAtMultiplesAndNeighbours_UpToQuotie
                   static_cast<float>(kConstDivisors[c.divisor_index]),
                   static_cast<float>(c.divisor_index)});
   }
-  auto input = h.Texture(w, hgt, in);
-  auto out = h.Texture(w, hgt);
   std::string log;
   const GlProgram* program =
       h.cache->Get(FullScreenVertexShader(),
                    FragmentPrelude(*FindBuiltinProfile("nv2x")) + FloorDivProbe(), &log);
   ASSERT_NE(program, nullptr) << log;
-  Pass pass;
-  pass.program = program;
-  pass.inputs = {{"ps_in", input.get()}};
-  pass.outputs = {out.get()};
-  std::string why;
-  ASSERT_TRUE(h.runner->Run(pass, &why)) << why;
-  const auto got = out->Read();
+  const auto got = RunProbe(&h, program, w, hgt, in);
+  ASSERT_EQ(got.size(), cases.size());
   int past_float = 0;
   for (size_t i = 0; i < cases.size(); ++i) {
     const int64_t d = kConstDivisors[cases[i].divisor_index];
