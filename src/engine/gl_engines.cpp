@@ -129,7 +129,7 @@ class Stopwatch {
 // Rows per band of a converted upload: a 4096-wide band is 4 MB, not a frame-sized buffer.
 constexpr int kBandPixels = 1 << 18;
 
-// v# as counts, uploaded band by band; a missing colour is white (issue 3 run contract).
+// v# as counts, uploaded band by band; a missing colour is white (the `ps1x run` contract).
 // `inputs_ms` gets the conversion, `upload_ms` the uploads.
 void UploadColorPlane(const RunRequest& r, int index, gl::FloatTexture* t,
                       std::vector<glm::vec4>* band, GlTimes* times) {
