@@ -5,6 +5,9 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
+#include <cinttypes>
+#include <cstdio>
+#include <cstring>
 #include <map>
 #include <vector>
 
@@ -81,19 +84,6 @@ CpuInputs ConvertInputs(const RunRequest& r) {
   return out;
 }
 
-// v# as counts; a missing colour is white (issue 3 run contract).
-void ColorPlane(const RunRequest& r, int index, std::vector<glm::vec4>* out) {
-  const PixelInputs& px = r.inputs->pixels;
-  const size_t n = static_cast<size_t>(px.width) * static_cast<size_t>(px.height);
-  const auto& plane = px.color[static_cast<size_t>(index)];
-  const ref::ColorTable value(*r.profile);
-  out->resize(n);
-  const size_t given = std::min(plane.size(), n);
-  if (given > 0) value.Convert(&plane[0].x, 4 * given, &(*out)[0].x);
-  const float white = static_cast<float>(value(1.0f));
-  std::fill(out->begin() + static_cast<std::ptrdiff_t>(given), out->end(), glm::vec4(white));
-}
-
 // TC(k) as floats; a missing set is (u, v, 0, 1) at the pixel centre, as the reference has it
 // (the same float operations, once per column and row).
 void TexcoordPlane(const std::vector<glm::vec4>& plane, int width, int height,
@@ -136,6 +126,34 @@ class Stopwatch {
   std::chrono::steady_clock::time_point m_start;
 };
 
+// Rows per band of a converted upload: a 4096-wide band is 4 MB, not a frame-sized buffer.
+constexpr int kBandPixels = 1 << 18;
+
+// v# as counts, uploaded band by band; a missing colour is white (the `ps1x run` contract).
+// `inputs_ms` gets the conversion, `upload_ms` the uploads.
+void UploadColorPlane(const RunRequest& r, int index, gl::FloatTexture* t,
+                      std::vector<glm::vec4>* band, GlTimes* times) {
+  const PixelInputs& px = r.inputs->pixels;
+  const size_t w = static_cast<size_t>(px.width);
+  const auto& plane = px.color[static_cast<size_t>(index)];
+  const ref::ColorTable value(*r.profile);
+  const float white = static_cast<float>(value(1.0f));
+  const int rows = std::max(1, kBandPixels / px.width);
+  for (int y = 0; y < px.height; y += rows) {
+    const int count = std::min(rows, px.height - y);
+    const size_t first = static_cast<size_t>(y) * w, size = static_cast<size_t>(count) * w;
+    {
+      Stopwatch sw(&times->inputs_ms);
+      band->resize(size);
+      const size_t given = plane.size() > first ? std::min(plane.size() - first, size) : 0;
+      if (given > 0) value.Convert(&plane[first].x, 4 * given, &(*band)[0].x);
+      std::fill(band->begin() + static_cast<std::ptrdiff_t>(given), band->end(), glm::vec4(white));
+    }
+    Stopwatch sw(&times->upload_ms);
+    t->UploadRows(y, count, band->data());
+  }
+}
+
 struct Image {
   std::unique_ptr<gl::FloatTexture> texture;
   glm::vec4 size{1}, mode{0}, is_signed{0};
@@ -152,7 +170,7 @@ struct GlEngines::State {
   std::map<std::pair<int, int>, std::unique_ptr<gl::FloatTexture>> default_texcoords;
   // Frame-sized buffers reused by every run (uploads, flags and state read back): a fresh 4 MB
   // vector per read costs its page faults, more than the copy.
-  std::vector<glm::vec4> plane, flags, saturated, clipped, state;
+  std::vector<glm::vec4> plane, flags, state;
 
   std::unique_ptr<gl::FloatTexture> Take(int w, int h, std::string* reason) {
     for (size_t i = 0; i < pool.size(); ++i) {
@@ -189,12 +207,7 @@ class RunTextures {
       t = m_s->Take(m_w, m_h, reason);
       if (!t) return nullptr;
       if (reg.file == RegFile::kColor) {
-        {
-          Stopwatch sw(&m_times->inputs_ms);
-          ColorPlane(m_r, reg.index, &m_s->plane);
-        }
-        Stopwatch sw(&m_times->upload_ms);
-        t->Upload(m_s->plane);
+        UploadColorPlane(m_r, reg.index, t.get(), &m_s->plane, m_times);
       } else if (!Clear(t.get(), reason)) {
         return nullptr;
       }
@@ -202,6 +215,13 @@ class RunTextures {
     return t.get();
   }
   bool HasRegister(const ps1x::Register& reg) const { return m_registers.count(Key(reg)) > 0; }
+  // A register no later stage reads: its texture goes back to the pool for the next outputs.
+  void Release(const ps1x::Register& reg) {
+    auto it = m_registers.find(Key(reg));
+    if (it == m_registers.end()) return;
+    m_s->Give(std::move(it->second));
+    m_registers.erase(it);
+  }
   void Replace(const ps1x::Register& reg, std::unique_ptr<gl::FloatTexture> t) {
     auto& slot = m_registers[Key(reg)];
     m_s->Give(std::move(slot));
@@ -215,12 +235,27 @@ class RunTextures {
   }
 
   gl::FloatTexture* Texcoord(int k, std::string* reason) {
-    const auto& given = m_r.inputs->pixels.texcoord[static_cast<size_t>(k)];
+    const auto& planes = m_r.inputs->pixels.texcoord;
+    const auto& given = planes[static_cast<size_t>(k)];
+    const size_t n = static_cast<size_t>(m_w) * static_cast<size_t>(m_h);
+    // A set given in full and equal to one already uploaded shares its texture (callers often
+    // fill every set with the same plane).
+    if (given.size() == n)
+      for (const auto& [j, t] : m_texcoords)
+        if (planes[static_cast<size_t>(j)].size() == n &&
+            std::memcmp(planes[static_cast<size_t>(j)].data(), given.data(),
+                        n * sizeof(glm::vec4)) == 0)
+          return t.get();
     auto& t = given.empty() ? m_s->default_texcoords[{m_w, m_h}] : m_texcoords[k];
     if (!t) {
       t = given.empty() ? gl::FloatTexture::Create(*m_s->context, m_w, m_h, reason)
                         : m_s->Take(m_w, m_h, reason);
       if (!t) return nullptr;
+      if (given.size() == n) {
+        Stopwatch sw(&m_times->upload_ms);
+        t->Upload(given);
+        return t.get();
+      }
       {
         Stopwatch sw(&m_times->inputs_ms);
         TexcoordPlane(given, m_w, m_h, &m_s->plane);
@@ -328,23 +363,29 @@ class RunTextures {
   std::unique_ptr<gl::FloatTexture> m_state;
 };
 
-// Per channel, over the covered pixels: flags 1 = saturated, 2 = clipped (a stage's flags
-// output).
-// Written without branches so that the compiler vectorizes it: it runs once per stage.
-// counts[c] += the sum of per-pixel counts (small integers held as floats) over covered pixels.
-void SumCounts(const std::vector<glm::vec4>& plane, const std::vector<uint8_t>& covered,
-               std::array<int64_t, 4>* counts) {
+// The fused statistics output: per pixel and channel, saturated + 256 clipped (stage counts,
+// each below 256: codegen/fused_emitter.h). Summed over the covered pixels into `counts`.
+// Written without branches so that the compiler vectorizes it.
+void AddPackedCounts(const std::vector<glm::vec4>& plane, const std::vector<uint8_t>& covered,
+                     ChannelCounts* counts) {
   if (plane.empty()) return;
   const float* f = &plane[0][0];
   const size_t n = std::min(plane.size(), covered.size());
   for (size_t block = 0; block < n; block += 1u << 20) {  // int32 sums cannot overflow
-    std::array<int32_t, 4> s{};
+    std::array<int32_t, 4> s{}, k{};
     const size_t end = std::min(n, block + (1u << 20));
     for (size_t i = block; i < end; ++i) {
       const int32_t keep = covered[i] != 0;
-      for (size_t c = 0; c < 4; ++c) s[c] += keep * static_cast<int32_t>(f[4 * i + c]);
+      for (size_t c = 0; c < 4; ++c) {
+        const auto v = keep * static_cast<int32_t>(f[4 * i + c]);
+        s[c] += v & 255;
+        k[c] += v >> 8;
+      }
     }
-    for (size_t c = 0; c < 4; ++c) (*counts)[c] += s[c];
+    for (size_t c = 0; c < 4; ++c) {
+      counts->saturated[c] += s[c];
+      counts->clipped[c] += k[c];
+    }
   }
 }
 
@@ -386,27 +427,276 @@ bool IsDepth(Opcode op) {
   return op == Opcode::kTexdepth || op == Opcode::kTexm3x2depth;
 }
 
-// r0, killed and depth from the final images: the background where uncovered or killed.
-void Finish(const CpuInputs& in, const std::vector<glm::vec4>& r0,
-            const std::vector<glm::vec4>* state, bool has_kill, bool has_depth, RunResult* res) {
+// killed and depth from the final state; res->r0 holds the final r0 as read back and gets
+// the background where uncovered or killed.
+void Finish(const CpuInputs& in, const std::vector<glm::vec4>* state, bool has_kill, bool has_depth,
+            RunResult* res) {
   const size_t n = in.covered.size();
   res->r0.reg = Register{RegFile::kTemp, 0};
   res->r0.mask = kMaskAll;
   res->r0.width = in.width;
   res->r0.height = in.height;
-  res->r0.values.assign(n, in.background);
+  std::vector<glm::vec4>& r0 = res->r0.values;
   if (has_kill) res->killed.assign(n, 0);
   if (has_depth) res->depth.assign(n, 0.0f);
   for (size_t i = 0; i < n; ++i) {
-    if (!in.covered[i]) continue;
+    if (!in.covered[i]) {
+      r0[i] = in.background;
+      continue;
+    }
     const bool killed = state && (*state)[i].x > 0.5f;
     if (has_kill && killed) res->killed[i] = 1;
     if (has_depth && state && (*state)[i].z > 0.5f) res->depth[i] = (*state)[i].y;
-    if (!killed) res->r0.values[i] = r0[i];
+    if (killed) r0[i] = in.background;
   }
 }
 
+// What the fused and multipass sequences share in one run.
+struct RunContext {
+  GlEngines::State& s;
+  const RunRequest& r;
+  const CpuInputs& in;
+  RunTextures& run;
+  GlTimes& times;
+  RunResult& res;
+  const codegen::SamplerKeys& keys;
+  std::string* reason;
+  bool has_kill = false;
+  bool has_depth = false;  // a live stage writes depth and statistics were asked for
+  std::string vertex = gl::FullScreenVertexShader();
+
+  bool Draw(const gl::Pass& pass, double* ms = nullptr) {
+    Stopwatch sw(&times.draw_ms);
+    return s.runner->Run(pass, reason, ms);
+  }
+  const std::vector<glm::vec4>& ReadInto(const gl::FloatTexture& t,
+                                         std::vector<glm::vec4>* buffer) {
+    Stopwatch sw(&times.readback_ms);
+    t.ReadInto(buffer);
+    return *buffer;
+  }
+  const gl::GlProgram* Program(const std::string& fragment, const std::string& what) {
+    std::string log;
+    const gl::GlProgram* p = s.cache->Get(vertex, fragment, &log);
+    if (!p) *reason = fmt::format("{}: {}", what, log);
+    return p;
+  }
+  // `count` register-sized targets from the pool, appended to pass->outputs.
+  bool Targets(size_t count, gl::Pass* pass, std::vector<std::unique_ptr<gl::FloatTexture>>* out) {
+    for (size_t i = 0; i < count; ++i) {
+      out->push_back(s.Take(in.width, in.height, reason));
+      if (!out->back()) return false;
+      pass->outputs.push_back(out->back().get());
+    }
+    return true;
+  }
+};
+
+// The fused engine: one pass, then r0 (and what was asked for) read back.
+bool RunFused(RunContext& c) {
+  codegen::FusedShader fused;
+  if (!codegen::EmitFused(*c.r.program, *c.r.plan, *c.r.profile, &fused, c.reason, &c.keys,
+                          c.r.statistics))
+    return false;
+  gl::Pass pass;
+  pass.program = c.Program(fused.fragment, "fused program");
+  if (!pass.program) return false;
+  c.res.fused_glsl = fused.fragment;
+  pass.finish = true;
+  if (!c.run.Bind(fused.io, &pass, c.reason)) return false;
+  pass.uniforms.push_back({codegen::kFusedOneUniform, glm::vec4(1)});
+  std::vector<std::unique_ptr<gl::FloatTexture>> outputs;
+  if (!c.Targets(static_cast<size_t>(fused.outputs), &pass, &outputs) || !c.Draw(pass))
+    return false;
+  GlEngines::State& s = c.s;
+  const auto output = [&](int index) { return outputs[static_cast<size_t>(index)].get(); };
+  if (fused.counts_output >= 0) {
+    const auto& counts = c.ReadInto(*output(fused.counts_output), &s.flags);
+    Stopwatch sw(&c.times.counts_ms);
+    AddPackedCounts(counts, c.in.covered, &c.res.totals);
+  }
+  if (fused.state_output >= 0) c.ReadInto(*output(fused.state_output), &s.state);
+  c.ReadInto(*output(codegen::kFusedR0), &c.res.r0.values);
+  Stopwatch sw(&c.times.counts_ms);
+  Finish(c.in, fused.state_output >= 0 ? &s.state : nullptr, c.has_kill, c.has_depth, &c.res);
+  for (auto& t : outputs) s.Give(std::move(t));
+  return true;
+}
+
+// ps1x-reference.md 2.5: every r#.a is 0 after `phase`: one copy pass per r# held.
+bool RunPhaseCopies(RunContext& c) {
+  const gl::GlProgram* p = c.Program(
+      gl::FragmentPrelude(*c.r.profile) + std::string(gl::GlslFile("phase.frag")), "phase");
+  if (!p) return false;
+  for (const Register& reg : c.run.Temps()) {
+    auto target = c.s.Take(c.in.width, c.in.height, c.reason);
+    if (!target) return false;
+    gl::Pass pass;
+    pass.program = p;
+    pass.inputs.push_back({"ps_src", c.run.Register(reg, c.reason)});
+    pass.outputs.push_back(target.get());
+    if (!c.Draw(pass)) return false;
+    c.run.Replace(reg, std::move(target));
+  }
+  return true;
+}
+
+// A stage's written register as the reference shows it: the written channels of covered
+// pixels, 0 elsewhere.
+RegisterImage StageImage(RunContext& c, const Stage& stage, const Register& reg,
+                         const gl::FloatTexture& t) {
+  const Program& program = *c.r.program;
+  RegisterImage im;
+  im.reg = reg;
+  im.mask = 0;
+  for (int index : stage.instructions) {
+    const Instruction& ins = program.instructions[static_cast<size_t>(index)];
+    if (codegen::WritesRegister(ins) && ins.dst->reg == reg)
+      im.mask |= codegen::WrittenMask(ins, program.version.Number());
+  }
+  im.width = c.in.width;
+  im.height = c.in.height;
+  {
+    Stopwatch sw(&c.times.readback_ms);
+    im.values = t.Read();
+  }
+  for (size_t px = 0; px < im.values.size(); ++px)
+    for (int ch = 0; ch < 4; ++ch)
+      if (!c.in.covered[px] || !(im.mask >> ch & 1)) im.values[px][ch] = 0;
+  return im;
+}
+
+// One live stage of the multipass engine: its pass, its counts (with statistics), its images
+// (when kept); its outputs become the registers' current textures.
+bool RunStage(RunContext& c, const Stage& stage, const codegen::StageShader& shader) {
+  gl::Pass pass;
+  pass.program = c.Program(shader.fragment, fmt::format("stage {}", stage.index));
+  if (!pass.program) return false;
+  pass.finish = true;
+  if (!c.run.Bind(shader.io, &pass, c.reason)) return false;
+  const StageInterface& io = shader.io;
+  const size_t count =
+      io.outputs.size() + (io.flags_output >= 0 ? 1 : 0) + (io.state_output >= 0 ? 1 : 0);
+  std::vector<std::unique_ptr<gl::FloatTexture>> outputs;
+  if (!c.Targets(count, &pass, &outputs)) return false;
+  StageResult sr;
+  sr.stage = stage.index;
+  sr.instructions = stage.instructions;
+  sr.glsl = shader.fragment;
+  if (!c.Draw(pass, &sr.milliseconds)) return false;
+  if (io.flags_output >= 0) {
+    const auto& flags = c.ReadInto(*outputs[static_cast<size_t>(io.flags_output)], &c.s.flags);
+    Stopwatch sw(&c.times.counts_ms);
+    AddFlags(flags, c.in.covered, &sr.counts);
+    c.s.Give(std::move(outputs[static_cast<size_t>(io.flags_output)]));
+  }
+  for (size_t i = 0; i < io.outputs.size(); ++i) {
+    if (c.r.options.keep_stage_images)
+      sr.written.push_back(StageImage(c, stage, io.outputs[i], *outputs[i]));
+    c.run.Replace(io.outputs[i], std::move(outputs[i]));
+  }
+  if (io.state_output >= 0)
+    c.run.ReplaceState(std::move(outputs[static_cast<size_t>(io.state_output)]));
+  for (size_t ch = 0; ch < 4; ++ch) {
+    c.res.totals.saturated[ch] += sr.counts.saturated[ch];
+    c.res.totals.clipped[ch] += sr.counts.clipped[ch];
+  }
+  c.res.stages.push_back(std::move(sr));
+  return true;
+}
+
+// The multipass engine: one pass per live stage (and the phase copies), then r0 read back.
+// Registers held are only those a later stage reads (and r0): each register's texture goes
+// back to the pool after its last reader, so the textures alive are about those of two
+// consecutive stages, not of the whole program.
+bool RunMultipass(RunContext& c) {
+  std::vector<const Stage*> stages;
+  std::vector<codegen::StageShader> shaders;
+  std::map<int, size_t> last_read;  // Key(register) -> index of its last reading stage
+  for (const Stage& stage : c.r.plan->stages) {
+    if (!stage.live) continue;
+    shaders.emplace_back();
+    if (!codegen::EmitStage(*c.r.program, stage, *c.r.profile, &shaders.back(), c.reason, &c.keys,
+                            c.r.statistics))
+      return false;
+    for (const Register& reg : shaders.back().io.textures) last_read[Key(reg)] = stages.size();
+    stages.push_back(&stage);
+  }
+  const size_t boundary = PhaseBoundary(*c.r.program);
+  bool alpha_lost = false;
+  for (size_t i = 0; i < stages.size(); ++i) {
+    const Stage& stage = *stages[i];
+    if (!alpha_lost && !stage.instructions.empty() &&
+        static_cast<size_t>(stage.instructions[0]) > boundary) {
+      alpha_lost = true;
+      if (!RunPhaseCopies(c)) return false;
+    }
+    if (!RunStage(c, stage, shaders[i])) return false;
+    for (const auto& [key, last] : last_read)
+      if (last == i && key != Key({RegFile::kTemp, 0}))
+        c.run.Release({static_cast<RegFile>(key / 16), key % 16});
+  }
+  std::vector<glm::vec4>& r0 = c.res.r0.values;
+  if (c.run.HasRegister({RegFile::kTemp, 0}))
+    c.ReadInto(*c.run.Register({RegFile::kTemp, 0}, c.reason), &r0);
+  else
+    r0.assign(c.in.covered.size(), glm::vec4(0));
+  const bool state = c.run.HasState() && (c.has_kill || c.has_depth);
+  if (state) c.ReadInto(*c.run.State(c.reason), &c.s.state);
+  Stopwatch sw(&c.times.counts_ms);
+  if (!alpha_lost && boundary < c.r.program->instructions.size())
+    for (glm::vec4& v : r0) v.w = 0;
+  Finish(c.in, state ? &c.s.state : nullptr, c.has_kill, c.has_depth, &c.res);
+  return true;
+}
+
 }  // namespace
+
+uint64_t EstimatedRunBytes(EngineKind engine, const RunRequest& r, int input_planes) {
+  const uint64_t pixels = static_cast<uint64_t>(std::max(r.inputs->pixels.width, 0)) *
+                          static_cast<uint64_t>(std::max(r.inputs->pixels.height, 0));
+  // Frame-sized planes: the inputs, the result's r0 and one readback buffer, plus the coverage
+  // bytes.
+  uint64_t planes = static_cast<uint64_t>(std::max(input_planes, 0)) + 2;
+  codegen::InstructionIo io;
+  size_t written = 0;  // registers a live stage writes, counted once per stage
+  for (const Stage& st : r.plan->stages) {
+    if (!st.live) continue;
+    for (int i : st.instructions) {
+      codegen::CollectInstructionIo(*r.program, i, &io);
+      const Instruction& ins = r.program->instructions[static_cast<size_t>(i)];
+      if (ins.dst && codegen::WritesRegister(ins)) {
+        ++written;
+        if (std::find(io.registers.begin(), io.registers.end(), ins.dst->reg) == io.registers.end())
+          io.registers.push_back(ins.dst->reg);
+      }
+    }
+  }
+  const uint64_t colors = static_cast<uint64_t>(
+      std::count_if(io.registers.begin(), io.registers.end(),
+                    [](const Register& reg) { return reg.file == RegFile::kColor; }));
+  const uint64_t texcoords = io.texcoords.size();
+  if (engine == EngineKind::kFused)  // registers are locals; targets r0, counts, state
+    planes += colors + texcoords + 1 + (r.statistics ? 1 : 0) + (io.state ? 1 : 0);
+  if (engine == EngineKind::kMultipass) {
+    // Every register's texture, and the outputs of a stage (two registers, flags, state).
+    planes += io.registers.size() + texcoords + 4;
+    if (r.options.keep_stage_images) planes += written;
+  }
+  if (engine == EngineKind::kReference && r.options.keep_stage_images) planes += written;
+  return kEstimatedBaseBytes + pixels * (16 * planes + 1);
+}
+
+uint64_t AvailableBytes() {
+  std::FILE* f = std::fopen("/proc/meminfo", "r");
+  if (!f) return 0;
+  char line[256];
+  uint64_t kb = 0;
+  while (std::fgets(line, sizeof line, f))
+    if (std::sscanf(line, "MemAvailable: %" SCNu64 " kB", &kb) == 1) break;
+  std::fclose(f);
+  return kb * 1024;
+}
 
 GlEngines::GlEngines(BackendKind backend) : m_backend(backend) {}
 GlEngines::~GlEngines() {
@@ -472,37 +762,15 @@ std::optional<RunOutput> GlEngines::Run(EngineKind engine, const RunRequest& req
   const gl::CompileStats before = s.cache->stats();
   RunOutput out;
   CheckPhaseAlpha(*r.program, &out.diagnostics);  // the reference's warnings, from the text
-  GlTimes& times = out.gl_times;
   CpuInputs in;
   {
-    Stopwatch sw(&times.inputs_ms);
+    Stopwatch sw(&out.gl_times.inputs_ms);
     in = ConvertInputs(r);
   }
-  const Program& program = *r.program;
-  const Plan& plan = *r.plan;
-  const int version = program.version.Number();
-  const bool has_kill = HasOp(program, plan, IsKill);
-  const bool has_depth = HasOp(program, plan, IsDepth);
-  const std::string vertex = gl::FullScreenVertexShader();
   RunResult& res = out.result;
   res.width = in.width;
   res.height = in.height;
   res.grid_denominator = profile.grid_denominator;
-  RunTextures run(&s, r, in, &times);
-  auto draw = [&](const gl::Pass& pass, double* ms = nullptr) {
-    Stopwatch sw(&times.draw_ms);
-    return s.runner->Run(pass, reason, ms);
-  };
-  auto read = [&](const gl::FloatTexture& t) {
-    Stopwatch sw(&times.readback_ms);
-    return t.Read();
-  };
-  auto read_into = [&](const gl::FloatTexture& t,
-                       std::vector<glm::vec4>* buffer) -> const std::vector<glm::vec4>& {
-    Stopwatch sw(&times.readback_ms);
-    t.ReadInto(buffer);
-    return *buffer;
-  };
   // The sampler state of every stage, baked into the texture stages' text (texture_emitter.h).
   codegen::SamplerKeys keys{};
   for (size_t m = 0; m < keys.size(); ++m) {
@@ -514,134 +782,11 @@ std::optional<RunOutput> GlEngines::Run(EngineKind engine, const RunRequest& req
                    : b.texture.type == TextureType::kVolume ? 2
                                                             : 0;
   }
-
-  auto program_for = [&](const std::string& fragment,
-                         const std::string& what) -> const gl::GlProgram* {
-    std::string log;
-    const gl::GlProgram* p = s.cache->Get(vertex, fragment, &log);
-    if (!p) *reason = fmt::format("{}: {}", what, log);
-    return p;
-  };
-
-  if (engine == EngineKind::kFused) {
-    codegen::FusedShader fused;
-    if (!codegen::EmitFused(program, plan, profile, &fused, reason, &keys)) return std::nullopt;
-    const gl::GlProgram* p = program_for(fused.fragment, "fused program");
-    if (!p) return std::nullopt;
-    res.fused_glsl = fused.fragment;
-    gl::Pass pass;
-    pass.program = p;
-    pass.finish = true;
-    if (!run.Bind(fused.io, &pass, reason)) return std::nullopt;
-    pass.uniforms.push_back({codegen::kFusedOneUniform, glm::vec4(1)});
-    std::array<std::unique_ptr<gl::FloatTexture>, codegen::kFusedOutputs> outputs;
-    for (auto& t : outputs) {
-      t = s.Take(in.width, in.height, reason);
-      if (!t) return std::nullopt;
-      pass.outputs.push_back(t.get());
-    }
-    if (!draw(pass)) return std::nullopt;
-    const auto& sat = read_into(*outputs[codegen::kFusedSaturated], &s.saturated);
-    const auto& clip = read_into(*outputs[codegen::kFusedClipped], &s.clipped);
-    const auto& state = read_into(*outputs[codegen::kFusedState], &s.state);
-    const auto& r0 = read_into(*outputs[codegen::kFusedR0], &s.plane);
-    Stopwatch sw(&times.counts_ms);
-    SumCounts(sat, in.covered, &res.totals.saturated);
-    SumCounts(clip, in.covered, &res.totals.clipped);
-    Finish(in, r0, &state, has_kill, has_depth, &res);
-    for (auto& t : outputs) s.Give(std::move(t));
-  } else {
-    const size_t boundary = PhaseBoundary(program);
-    bool alpha_lost = false;
-    for (const Stage& stage : plan.stages) {
-      if (!stage.live) continue;
-      if (!alpha_lost && !stage.instructions.empty() &&
-          static_cast<size_t>(stage.instructions[0]) > boundary) {
-        // ps1x-reference.md 2.5: every r#.a is 0 after `phase`: one copy pass per r# held.
-        alpha_lost = true;
-        const gl::GlProgram* p = program_for(
-            gl::FragmentPrelude(profile) + std::string(gl::GlslFile("phase.frag")), "phase");
-        if (!p) return std::nullopt;
-        for (const Register& reg : run.Temps()) {
-          auto target = s.Take(in.width, in.height, reason);
-          if (!target) return std::nullopt;
-          gl::Pass pass;
-          pass.program = p;
-          pass.inputs.push_back({"ps_src", run.Register(reg, reason)});
-          pass.outputs.push_back(target.get());
-          if (!draw(pass)) return std::nullopt;
-          run.Replace(reg, std::move(target));
-        }
-      }
-      codegen::StageShader shader;
-      if (!codegen::EmitStage(program, stage, profile, &shader, reason, &keys)) return std::nullopt;
-      const gl::GlProgram* p = program_for(shader.fragment, fmt::format("stage {}", stage.index));
-      if (!p) return std::nullopt;
-      gl::Pass pass;
-      pass.program = p;
-      pass.finish = true;
-      if (!run.Bind(shader.io, &pass, reason)) return std::nullopt;
-      const size_t count = shader.io.outputs.size() + 1 + (shader.io.state_output >= 0 ? 1 : 0);
-      std::vector<std::unique_ptr<gl::FloatTexture>> outputs;
-      for (size_t i = 0; i < count; ++i) {
-        outputs.push_back(s.Take(in.width, in.height, reason));
-        if (!outputs.back()) return std::nullopt;
-        pass.outputs.push_back(outputs.back().get());
-      }
-      StageResult sr;
-      sr.stage = stage.index;
-      sr.instructions = stage.instructions;
-      sr.glsl = shader.fragment;
-      if (!draw(pass, &sr.milliseconds)) return std::nullopt;
-      const auto& flags =
-          read_into(*outputs[static_cast<size_t>(shader.io.flags_output)], &s.flags);
-      {
-        Stopwatch sw(&times.counts_ms);
-        AddFlags(flags, in.covered, &sr.counts);
-      }
-      for (size_t i = 0; i < shader.io.outputs.size(); ++i) {
-        const Register& reg = shader.io.outputs[i];
-        if (r.options.keep_stage_images) {
-          uint8_t mask = 0;
-          for (int index : stage.instructions) {
-            const Instruction& ins = program.instructions[static_cast<size_t>(index)];
-            if (codegen::WritesRegister(ins) && ins.dst->reg == reg)
-              mask |= codegen::WrittenMask(ins, version);
-          }
-          RegisterImage im;
-          im.reg = reg;
-          im.mask = mask;
-          im.width = in.width;
-          im.height = in.height;
-          im.values = read(*outputs[i]);
-          // The reference's images hold the written channels of covered pixels, 0 elsewhere.
-          for (size_t px = 0; px < im.values.size(); ++px)
-            for (int c = 0; c < 4; ++c)
-              if (!in.covered[px] || !(mask >> c & 1)) im.values[px][c] = 0;
-          sr.written.push_back(std::move(im));
-        }
-        run.Replace(reg, std::move(outputs[i]));
-      }
-      if (shader.io.state_output >= 0)
-        run.ReplaceState(std::move(outputs[static_cast<size_t>(shader.io.state_output)]));
-      s.Give(std::move(outputs[static_cast<size_t>(shader.io.flags_output)]));
-      for (size_t c = 0; c < 4; ++c) {
-        res.totals.saturated[c] += sr.counts.saturated[c];
-        res.totals.clipped[c] += sr.counts.clipped[c];
-      }
-      res.stages.push_back(std::move(sr));
-    }
-    std::vector<glm::vec4>& r0 = s.plane;
-    if (run.HasRegister({RegFile::kTemp, 0}))
-      read_into(*run.Register({RegFile::kTemp, 0}, reason), &r0);
-    else
-      r0.assign(in.covered.size(), glm::vec4(0));
-    if (run.HasState()) read_into(*run.State(reason), &s.state);
-    Stopwatch sw(&times.counts_ms);
-    if (!alpha_lost && boundary < program.instructions.size())
-      for (glm::vec4& v : r0) v.w = 0;
-    Finish(in, r0, run.HasState() ? &s.state : nullptr, has_kill, has_depth, &res);
-  }
+  RunTextures run(&s, r, in, &out.gl_times);
+  RunContext c{s, r, in, run, out.gl_times, res, keys, reason};
+  c.has_kill = HasOp(*r.program, *r.plan, IsKill);
+  c.has_depth = r.statistics && HasOp(*r.program, *r.plan, IsDepth);
+  if (!(engine == EngineKind::kFused ? RunFused(c) : RunMultipass(c))) return std::nullopt;
   const gl::CompileStats& after = s.cache->stats();
   out.programs_compiled = after.compiles - before.compiles;
   out.compile_milliseconds = after.cold_ms - before.cold_ms;

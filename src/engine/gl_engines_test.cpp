@@ -5,6 +5,8 @@
 // (2D ramps and checkers, cube maps, volumes, signed bump maps) so that every texture op runs,
 // and for randomly generated valid programs (fixed seed; the failing program is printed).
 // Sizes are not powers of two.
+#include "engine/gl_engines.h"
+
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
@@ -274,6 +276,83 @@ TEST(GlEngines, EveryFixture_EveryProfile_MultipassFusedReferenceIdentical) {
   std::printf("%d fixture runs, %d stages compared (%d texture stages); %s\n", totals.runs,
               totals.stages, totals.texture_stages, session.RendererDescription().c_str());
   EXPECT_GT(shaders, 40);
+}
+
+// design.md decision 10: a plain render (no statistics) gives the reference's r0 and kills,
+// bit for bit, and reports no counts and no depth. Every fixture under its default profile.
+TEST(GlEngines, EveryFixture_PlainRender_R0AndKillsIdentical_NoStatistics) {
+  Session session(TestBackend());
+  int runs = 0, with_kill = 0;
+  std::vector<std::pair<std::string, std::string>> shaders;  // name, text
+  for (const auto& path : FixtureShaders())
+    shaders.emplace_back(path.filename().string(), ReadText(path));
+  // No fixture kills: a texkill whose negative coordinates discard some pixels.
+  shaders.emplace_back("texkill", "ps.1.1\ntex t0\ntexkill t1\nmul r0, t0, v0\n");
+  for (const auto& [name_of_shader, text] : shaders) {
+    ParseResult parsed = Parse(text, name_of_shader);
+    if (!parsed.program) continue;
+    const Profile& profile = DefaultProfileFor(parsed.program->version.Number());
+    auto c = Check(text, &profile);
+    if (!c) continue;
+    SCOPED_TRACE(name_of_shader);
+    const ShaderInputs in = MakeInputs(c->program, 29);
+    RunRequest request{&c->program, &c->plan, &profile, &in, {}};
+    std::string reason;
+    auto ref = session.Run(EngineKind::kReference, request, &reason);
+    ASSERT_TRUE(ref) << reason;
+    request.statistics = false;
+    request.options.keep_stage_images = false;
+    for (EngineKind kind : {EngineKind::kMultipass, EngineKind::kFused}) {
+      const std::string name(EngineName(kind));
+      auto gl = session.Run(kind, request, &reason);
+      ASSERT_TRUE(gl) << name << ": " << reason;
+      EXPECT_EQ(CompareImages(name + " r0", ref->result.r0.values, gl->result.r0.values, kMaskAll),
+                0);
+      EXPECT_EQ(gl->result.killed, ref->result.killed) << name;
+      EXPECT_TRUE(gl->result.depth.empty()) << name;
+      const std::array<int64_t, 4> none{};
+      EXPECT_EQ(gl->result.totals.clipped, none) << name;
+      EXPECT_EQ(gl->result.totals.saturated, none) << name;
+      for (const StageResult& st : gl->result.stages) {
+        EXPECT_EQ(st.counts.clipped, none) << name;
+        EXPECT_TRUE(st.written.empty()) << name;
+      }
+      ++runs;
+    }
+    const auto& k = ref->result.killed;
+    with_kill += std::count(k.begin(), k.end(), 1) > 0;
+  }
+  EXPECT_GT(runs, 40);
+  EXPECT_GT(with_kill, 0);  // the kill state still reaches r0 without statistics
+}
+
+// The memory estimate that refuses impossible sizes, counted by hand for one small program:
+// `tex t0` reads TC(0), `mul r0, t0, v0` reads v0; the caller holds two input planes.
+TEST(GlEngines, EstimatedRunBytes_HandCountedPlanes) {
+  auto c = Check("ps.1.1\ntex t0\nmul r0, t0, v0\n", &DefaultProfileFor(11));
+  ASSERT_TRUE(c);
+  ShaderInputs in;
+  in.pixels.width = 1000;
+  in.pixels.height = 300;
+  RunRequest request{&c->program, &c->plan, &DefaultProfileFor(11), &in, {}};
+  request.options.keep_stage_images = false;
+  const uint64_t pixels = 300000, plane = 16 * pixels, coverage = pixels;
+  // CPU: 2 inputs + r0 + a readback buffer. Fused GL: v0, TC(0), r0 and counts targets.
+  EXPECT_EQ(EstimatedRunBytes(EngineKind::kFused, request, 2),
+            kEstimatedBaseBytes + 4 * plane + 4 * plane + coverage);
+  // Multipass GL: t0, v0, r0 textures, TC(0), and one stage's four outputs.
+  EXPECT_EQ(EstimatedRunBytes(EngineKind::kMultipass, request, 2),
+            kEstimatedBaseBytes + 4 * plane + 8 * plane + coverage);
+  // With the stage images kept: one per written register per stage (t0, r0).
+  request.options.keep_stage_images = true;
+  EXPECT_EQ(EstimatedRunBytes(EngineKind::kMultipass, request, 2),
+            kEstimatedBaseBytes + 4 * plane + 10 * plane + coverage);
+  // A plain fused render drops the counts target.
+  request.options.keep_stage_images = false;
+  request.statistics = false;
+  EXPECT_EQ(EstimatedRunBytes(EngineKind::kFused, request, 2),
+            kEstimatedBaseBytes + 4 * plane + 3 * plane + coverage);
+  EXPECT_GT(AvailableBytes(), uint64_t{0});  // Linux: /proc/meminfo
 }
 
 // ---- Random valid programs: propose random instructions from the opcode table, keep those the
