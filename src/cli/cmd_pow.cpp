@@ -12,6 +12,7 @@
 #include "common/atomic_file.h"
 #include "image/image_io.h"
 #include "power/chain.h"
+#include "power/design.h"
 #include "power/fit.h"
 #include "power/quantize.h"
 #include "power/shader_gen.h"
@@ -132,6 +133,50 @@ void RegisterFit(CLI::App* pow, CliState& state) {
   });
 }
 
+// One design's row: name, m, alpha instructions, texture stages of its Phong shader, worst error.
+json DesignJson(const DesignResult& r, const Profile& p) {
+  double at = 0, worst = -1;
+  for (const auto& e : r.entries)
+    if (e.error > worst) worst = e.error, at = e.n;
+  return {{"design", r.design.name},
+          {"summary", r.design.summary},
+          {"m", r.design.m()},
+          {"chain", ChainText(r.design.chain)},
+          {"prescale", PrescaleName(r.design.prescale)},
+          {"split", r.design.low_prescale.has_value()},
+          {"alpha_ops", r.design.AlphaOps()},
+          {"phong_ps11_fits", r.design.AlphaOps() <= 6},
+          {"texture_stages", 3},
+          {"c", r.design.texel_c ? -1.0 : static_cast<double>(r.c) / p.grid_denominator},
+          {"c_candidates", r.c_candidates},
+          {"worst_error", r.worst},
+          {"worst_at_n", at}};
+}
+
+void PrintDesignRows(const json& rows) {
+  fmt::print("{:<34} {:>3} {:>9} {:>8} {:>10} {:>9} {:>6}\n", "design", "m", "alpha ops", "c",
+             "worst err", "at n", "fits");
+  for (const auto& r : rows)
+    fmt::print("{:<34} {:>3} {:>9} {:>8} {:>10.6f} {:>9g} {:>6}\n", r["design"].get<std::string>(),
+               r["m"].get<int>(), r["alpha_ops"].get<int>(),
+               r["c"].get<double>() < 0 ? std::string("texel")
+                                        : fmt::format("{:.6f}", r["c"].get<double>()),
+               r["worst_error"].get<double>(), r["worst_at_n"].get<double>(),
+               r["phong_ps11_fits"].get<bool>() ? "yes" : "no");
+}
+
+// Every named design over the integer n of [lo, hi] (pow table --per-pixel).
+std::optional<json> NamedDesignRows(const std::vector<double>& ns, const Profile& p,
+                                    Diagnostics* d) {
+  json rows = json::array();
+  for (const auto& design : NamedDesigns()) {
+    auto r = SearchDesign(design, ns, p, d);
+    if (!r) return std::nullopt;
+    rows.push_back(DesignJson(*r, p));
+  }
+  return rows;
+}
+
 void RegisterTable(CLI::App* pow, CliState& state) {
   auto* cmd = pow->add_subcommand("table",
                                   "A, B, k and max error per n and m (Table 1 kind); "
@@ -180,6 +225,21 @@ void RegisterTable(CLI::App* pow, CliState& state) {
     }
     json rows = json::array();
     json worst_rows = json::array();
+    json design_rows = json::array();
+    if (prof && *per_pixel && !prof->IsFloat()) {
+      std::vector<double> integer_ns;
+      for (double n : *n_list)
+        if (n == std::floor(n) && n >= 1) integer_ns.push_back(n);
+      if (!integer_ns.empty()) {
+        Diagnostics d;
+        auto dr = NamedDesignRows(integer_ns, *prof, &d);
+        if (!dr) {
+          state.exit_code = DiagError(d, "design search failed");
+          return;
+        }
+        design_rows = *dr;
+      }
+    }
     for (int m : *m_list) {
       std::optional<ModifierChain> chain;
       std::optional<MaxNResult> maxn;
@@ -267,6 +327,7 @@ void RegisterTable(CLI::App* pow, CliState& state) {
     if (*as_json) {
       json out = {{"rows", rows}};
       if (!worst_rows.empty()) out["worst_case"] = worst_rows;
+      if (!design_rows.empty()) out["designs"] = design_rows;
       fmt::print("{}\n", out.dump(2));
       return;
     }
@@ -307,6 +368,107 @@ void RegisterTable(CLI::App* pow, CliState& state) {
                      ? fmt::format("; optimized c = {:.6f}: {:.6f}", w["optimized_c"].get<double>(),
                                    w["worst_optimized_error"].get<double>())
                      : "");
+    if (!design_rows.empty()) {
+      fmt::print(
+          "\ndesigns (exhaustive search on {}, integer n of the list; alpha ops after "
+          "N.H, ps.1.1 Phong fits 6):\n",
+          prof->name);
+      PrintDesignRows(design_rows);
+    }
+  });
+}
+
+void RegisterSearch(CLI::App* pow, CliState& state) {
+  auto* cmd = pow->add_subcommand(
+      "search",
+      "Exhaustive search of per-pixel exponent designs: every modifier schedule of each prescale "
+      "(and cnd split), every shared c, every A' texel per n, on the exact chain");
+  auto profile = std::make_shared<std::string>("nv2x");
+  auto ns = std::make_shared<std::string>("8:116");
+  auto ms = std::make_shared<std::string>("8,16");
+  auto prescales = std::make_shared<std::string>("none,bias2,inv4");
+  auto split = std::make_shared<bool>(false);
+  auto texel_c = std::make_shared<bool>(false);
+  auto max_shift = std::make_shared<int>(2);
+  auto top = std::make_shared<int>(10);
+  auto as_json = std::make_shared<bool>(false);
+  cmd->add_option("--profile", *profile, "Hardware profile (default nv2x)");
+  cmd->add_option("--n", *ns, "Integer exponents, list or range (default 8:116)");
+  cmd->add_option("--m", *ms, "List of m, powers of two (default 8,16)");
+  cmd->add_option("--prescale", *prescales, "Prescales: none, bias2, inv4 (default all)");
+  cmd->add_flag("--split", *split,
+                "cnd split: a flag texel picks 1-x (low n) or the prescale (high n)");
+  cmd->add_flag("--texel-c", *texel_c, "c from a second texel channel instead of a def");
+  cmd->add_option("--max-shift", *max_shift, "Largest shift per instruction: 2 = _x4 (default)");
+  cmd->add_option("--top", *top, "Rows to print, best first (default 10)");
+  cmd->add_flag("--json", *as_json, "Print JSON");
+  cmd->callback([=, &state] {
+    std::string why;
+    auto n_list = ParseNumberList(*ns, &why);
+    auto m_list = n_list ? ParseIntList(*ms, &why) : std::nullopt;
+    if (!n_list || !m_list) {
+      state.exit_code = UsageError(why);
+      return;
+    }
+    std::vector<Prescale> pres;
+    for (size_t start = 0; start <= prescales->size();) {
+      size_t comma = prescales->find(',', start);
+      std::string item =
+          prescales->substr(start, comma == std::string::npos ? comma : comma - start);
+      auto pr = ParsePrescale(item);
+      if (!pr) {
+        state.exit_code =
+            UsageError(fmt::format("expected --prescale none, bias2 or inv4, found '{}'", item));
+        return;
+      }
+      pres.push_back(*pr);
+      if (comma == std::string::npos) break;
+      start = comma + 1;
+    }
+    if (*max_shift < 0 || *max_shift > 3 || *top < 1) {
+      state.exit_code = UsageError(fmt::format(
+          "expected --max-shift in [0, 3] and --top >= 1, found {} and {}", *max_shift, *top));
+      return;
+    }
+    Diagnostics d;
+    auto prof = ResolveProfile(*profile, &d);
+    if (!prof) {
+      state.exit_code = DiagError(d, "unknown profile");
+      return;
+    }
+    double n_max = 0;
+    for (double n : *n_list) n_max = std::max(n_max, n);
+    std::vector<Design> designs = EnumerateDesigns(*m_list, pres, *texel_c, *max_shift, n_max);
+    if (*split)
+      for (auto& design : designs) {
+        design.low_prescale = Prescale::kNone;
+        design.name = "split-" + design.name;
+      }
+    std::vector<DesignResult> results;
+    DesignSearchOptions o;
+    for (const auto& design : designs) {
+      auto r = SearchDesign(design, *n_list, *prof, &d, o);
+      if (!r) {
+        state.exit_code = DiagError(d, "design search failed");
+        return;
+      }
+      if (!r->entries.empty()) results.push_back(*r);
+    }
+    std::stable_sort(
+        results.begin(), results.end(),
+        [](const DesignResult& a, const DesignResult& b) { return a.worst < b.worst; });
+    json rows = json::array();
+    for (size_t i = 0; i < results.size() && static_cast<int>(i) < *top; ++i)
+      rows.push_back(DesignJson(results[i], *prof));
+    if (*as_json) {
+      fmt::print(
+          "{}\n",
+          json{{"profile", prof->name}, {"searched", designs.size()}, {"rows", rows}}.dump(2));
+      return;
+    }
+    fmt::print("{} designs searched on {} over n in [{:g}, {:g}]; best {}:\n", designs.size(),
+               prof->name, n_list->front(), n_list->back(), rows.size());
+    PrintDesignRows(rows);
   });
 }
 
@@ -523,12 +685,16 @@ void RegisterShader(CLI::App* pow, CliState& state) {
   auto version = std::make_shared<std::string>();
   auto n_range = std::make_shared<std::string>();
   auto threshold = std::make_shared<double>(0.5);
+  auto design = std::make_shared<std::string>();
   auto out = std::make_shared<std::string>();
   auto as_json = std::make_shared<bool>(false);
   auto* n_opt = cmd->add_option("--n", *n, "Exponent for the whole shader");
+  cmd->add_option("--design", *design,
+                  "Per-pixel: a design from `ps1x pow table --per-pixel` (article, article-opt, "
+                  "pre2, split; best = split), constants by exhaustive search");
   auto* pp = cmd->add_flag("--per-pixel", *per_pixel, "A' per pixel from a texture alpha");
   n_opt->excludes(pp);
-  cmd->add_option("--m", *m, "Power m (1, 2, 4, 8, 16)")->required();
+  auto* m_opt = cmd->add_option("--m", *m, "Power m (1, 2, 4, 8, 16); required without --design");
   cmd->add_option("--profile", *profile, "Hardware profile (default nv2x)");
   cmd->add_flag("--optimize", *optimize, "Quantization-aware constants for the profile");
   cmd->add_option("--use", *use, "plain | phong | step | spot (default plain)");
@@ -545,6 +711,10 @@ void RegisterShader(CLI::App* pow, CliState& state) {
       state.exit_code = UsageError("expected --n N or --per-pixel");
       return;
     }
+    if (m_opt->count() == 0 && design->empty()) {
+      state.exit_code = UsageError("expected --m M (or --design NAME)");
+      return;
+    }
     Diagnostics d;
     ShaderOptions o;
     auto u = ParseShaderUse(*use);
@@ -557,6 +727,7 @@ void RegisterShader(CLI::App* pow, CliState& state) {
     if (!*per_pixel) o.n = *n;
     o.m = *m;
     o.optimize = *optimize;
+    o.design = *design;
     o.threshold = *threshold;
     auto prof = ResolveProfile(*profile, &d);
     if (!prof) {
@@ -611,6 +782,7 @@ void RegisterShader(CLI::App* pow, CliState& state) {
                 {"float_fit_quantized_error", g->float_fit_quantized_error},
                 {"quantized_error", g->quantized_error},
                 {"optimized", o.optimize}};
+      if (!o.design.empty()) j["design"] = g->design;
       if (o.n) {
         j["n"] = *o.n;
         j["a_prime"] = g->a_prime;
@@ -639,6 +811,7 @@ void RegisterPowCommand(CLI::App& app, CliState& state) {
   pow->require_subcommand(1);
   RegisterFit(pow, state);
   RegisterTable(pow, state);
+  RegisterSearch(pow, state);
   RegisterMaxN(pow, state);
   RegisterTexture(pow, state);
   RegisterShader(pow, state);

@@ -42,13 +42,6 @@ float FinishFloat(float v, int shift, bool sat) {
   return sat ? std::clamp(v, 0.0f, 1.0f) : v;
 }
 
-// Step 3 for `1-x` in half-steps: the NV unsigned-mapping clamp first (ps1x-reference.md 6.3).
-int64_t InvertHalfSteps(int64_t h, const Profile& p) {
-  const int64_t two_d = 2 * int64_t{p.grid_denominator};
-  if (p.unsigned_mapping_clamps) h = std::clamp<int64_t>(h, 0, two_d);
-  return two_d - h;
-}
-
 // The squarings y_i = 2^s_i y^2 (mul_si y, y, y), each rounded once.
 double Squarings(double z, const ModifierChain& chain, const Profile& p) {
   if (p.IsFloat()) {
@@ -65,6 +58,23 @@ double Squarings(double z, const ModifierChain& chain, const Profile& p) {
 }
 
 }  // namespace
+
+int64_t FinishProduct(int64_t n, int shift, bool sat, const Profile& p) {
+  return Finish(n, shift, sat, p);
+}
+
+// Step 3 in half-steps: the NV unsigned-mapping clamp first (ps1x-reference.md 6.3).
+int64_t InvertHalfSteps(int64_t h, const Profile& p) {
+  const int64_t two_d = 2 * int64_t{p.grid_denominator};
+  if (p.unsigned_mapping_clamps) h = std::clamp<int64_t>(h, 0, two_d);
+  return two_d - h;
+}
+
+int64_t BiasHalfSteps(int64_t h, const Profile& p) {
+  const int64_t two_d = 2 * int64_t{p.grid_denominator};
+  if (p.unsigned_mapping_clamps) h = std::max<int64_t>(h, 0);
+  return h - two_d / 2;
+}
 
 double TexelValue(int k, const Profile& p) {
   if (p.IsFloat()) return static_cast<float>(k) / 255.0f;

@@ -23,6 +23,16 @@ double ConstantValue(double c, const Profile& profile);
 // A register value as a real number.
 double RealValue(double value, const Profile& profile);
 
+// The integer steps the chain is made of, for other shapes of chain (design.h). Operands in
+// half-steps h = 2k (docs/arithmetic.md step 3); a product-type result N in units of 1/(4 D^2)
+// (step 4: h0 h1, or 2D h for a plain operand), finished by steps 5-8: shift, round once,
+// _sat, range clamp. Quantized profiles only.
+int64_t FinishProduct(int64_t n, int shift, bool sat, const Profile& profile);
+// `1-x` on half-steps, with the NV unsigned-mapping clamp first (ps1x-reference.md 6.3).
+int64_t InvertHalfSteps(int64_t h, const Profile& profile);
+// `_bias` (x - 1/2) on half-steps, with the NV unsigned-mapping clamp first.
+int64_t BiasHalfSteps(int64_t h, const Profile& profile);
+
 // Uniform form (one n for the whole shader), every operand a register value:
 //   mad_s0_sat z, x, A', B'      z = sat(2^s0 (x A' + B'))
 //   mul_si y, y, y               i = 1..L

@@ -23,6 +23,7 @@ enum class ShaderUse {
 // "plain", "phong", "step", "spot".
 std::optional<ShaderUse> ParseShaderUse(const std::string& name);
 const char* ShaderUseName(ShaderUse use);
+const char* ShaderUseSummary(ShaderUse use);
 
 struct ShaderOptions {
   ShaderUse use = ShaderUse::kPlain;
@@ -43,6 +44,9 @@ struct ShaderOptions {
   std::array<double, 3> spot_axis{0, 0, 1};
   std::array<double, 3> ambient{0.1, 0.1, 0.1}, diffuse{1, 1, 1}, specular{1, 1, 1};
   std::array<double, 3> light{1, 1, 1};  // kSpot light colour
+  // Per-pixel only: a named design (design.h, "best" included) instead of the article's chain;
+  // empty: the article's chain. Designs generate ps.1.1 for --use plain and phong.
+  std::string design;
 };
 
 struct GeneratedShader {
@@ -57,11 +61,17 @@ struct GeneratedShader {
   double quantized_error = 0;       // the chain on 8-bit x as the profile computes it (uniform:
                                     // for this n; per-pixel: worst over [n_min, n_max])
   double float_fit_quantized_error = 0;
+  std::string design;   // the design's name when one was asked for
+  int64_t c_count = 0;  // designs: the shared c in grid counts
 };
 
 // T040 n outside [m, MaxN], T041 out of slots or stages, T042 version/profile/chain mismatch,
 // plus Fit's and MaxN's codes. Never throws.
 std::optional<GeneratedShader> GeneratePowerShader(const ShaderOptions& options,
                                                    Diagnostics* diags);
+// The per-pixel shader of options.design (design_shader.cpp): T043 unknown design or a use
+// other than plain and phong, T041 out of slots, plus SearchDesign's codes.
+std::optional<GeneratedShader> GenerateDesignShader(const ShaderOptions& options,
+                                                    Diagnostics* diags);
 
 }  // namespace ps1x::power
