@@ -150,7 +150,17 @@ json DesignJson(const DesignResult& r, const Profile& p) {
           {"c", r.design.texel_c ? -1.0 : static_cast<double>(r.c) / p.grid_denominator},
           {"c_candidates", r.c_candidates},
           {"worst_error", r.worst},
-          {"worst_at_n", at}};
+          {"worst_at_n", at},
+          {"texels", [&] {
+             json t = json::array();
+             for (const auto& e : r.entries)
+               t.push_back({{"n", e.n},
+                            {"a_texel", e.a_texel},
+                            {"flag", e.flag},
+                            {"c_texel", e.c_texel},
+                            {"error", e.error}});
+             return t;
+           }()}};
 }
 
 void PrintDesignRows(const json& rows) {
