@@ -4,6 +4,7 @@
 // Exit 0 ok, 2 bad input (one line on stderr); every output file is written atomically.
 #include <fmt/format.h>
 
+#include <array>
 #include <cmath>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -552,6 +553,67 @@ void RegisterMaxN(CLI::App* pow, CliState& state) {
   });
 }
 
+// The flat normal (0, 0, 1) as an 8-bit normal map stores it.
+constexpr std::array<float, 3> kFlatNormal = {128.0f / 255, 128.0f / 255, 1.0f};
+
+// rgb from `rgb` (or `flat`) and the alpha codes, as an 8-bit RGBA image.
+FloatImage RgbaImage(int width, int height, const std::optional<FloatImage>& rgb,
+                     const std::vector<uint8_t>& alpha, const std::array<float, 3>& flat) {
+  FloatImage img;
+  img.width = width;
+  img.height = height;
+  img.channels = 4;
+  img.pixels.resize(static_cast<size_t>(width) * height * 4);
+  for (size_t i = 0; i < alpha.size(); ++i) {
+    for (int c = 0; c < 3; ++c)
+      img.pixels[4 * i + c] = rgb ? rgb->pixels[i * rgb->channels + c] : flat[c];
+    img.pixels[4 * i + 3] = alpha[i] / 255.0f;  // exact: WriteImage rounds v*255 to nearest
+  }
+  return img;
+}
+
+// `pow texture --design`: the design's A' (and flag) texels; exit code.
+int WriteDesignTexture(const ExponentMap& map, const std::optional<FloatImage>& rgb,
+                       const std::string& name, const std::string& profile_name,
+                       const std::string& out, const std::string& flag_out, bool as_json) {
+  const Design* design = FindDesign(name);
+  if (!design || design->texel_c)
+    return UsageError(fmt::format(
+        "expected --design article, article-opt, pre2, split or best, found '{}'", name));
+  if (design->low_prescale && flag_out.empty())
+    return UsageError(fmt::format("expected --flag-output FILE for the split design '{}'", name));
+  Diagnostics d;
+  auto prof = ResolveProfile(profile_name, &d);
+  if (!prof) return DiagError(d, "unknown profile");
+  auto t = TranslateForDesign(map.n, map.width, map.height, *design, 8, 116, *prof, &d);
+  if (!t) return DiagError(d, "design search failed");
+  if (t->out_of_range > 0)
+    return UsageError(fmt::format(
+        "[T031] {} texel(s) have n outside [8, 116] or not finite and cannot be encoded for "
+        "design {} (first at ({},{})); nothing written",
+        t->out_of_range, design->name, t->first_out_of_range.first, t->first_out_of_range.second));
+  std::string why = WriteImage(out, RgbaImage(map.width, map.height, rgb, t->alpha, kFlatNormal),
+                               PixelType::kUint8);
+  if (why.empty() && !t->flag.empty())
+    why = WriteImage(flag_out, RgbaImage(map.width, map.height, std::nullopt, t->flag, {1, 1, 1}),
+                     PixelType::kUint8);
+  if (!why.empty()) return UsageError(why);
+  if (as_json) {
+    fmt::print("{}\n", json{{"output", out},
+                            {"design", design->name},
+                            {"profile", prof->name},
+                            {"c", static_cast<double>(t->c) / prof->grid_denominator},
+                            {"flag_output", t->flag.empty() ? json(nullptr) : json(flag_out)},
+                            {"distinct_n", t->distinct_n}}
+                           .dump(2));
+    return 0;
+  }
+  fmt::print("wrote {}{} ({}x{}): design {} on {}, {} distinct n; the shader's c = {}/{}\n", out,
+             t->flag.empty() ? "" : " and " + flag_out, map.width, map.height, design->name,
+             prof->name, t->distinct_n, t->c, prof->grid_denominator);
+  return 0;
+}
+
 void RegisterTexture(CLI::App* pow, CliState& state) {
   auto* cmd = pow->add_subcommand("texture",
                                   "Translate a per-texel exponent map into A' in an "
@@ -571,8 +633,18 @@ void RegisterTexture(CLI::App* pow, CliState& state) {
                                   "(n = offset + scale * value)");
   auto* n_opt = cmd->add_option("--n", *n_const, "One exponent for every texel");
   map_opt->excludes(n_opt);
-  cmd->add_option("--m", *m, "Power m (a power of two)")->required();
+  auto* m_opt = cmd->add_option("--m", *m, "Power m (a power of two); required without --design");
   cmd->add_option("--chain", *chain_text, "Shifts, e.g. x4 (default) or x2,x4,x4,x4");
+  auto design = std::make_shared<std::string>();
+  auto profile = std::make_shared<std::string>("nv2x");
+  auto flag_out = std::make_shared<std::string>();
+  cmd->add_option("--design", *design,
+                  "A design of `ps1x pow table --per-pixel` (best = split): A' texels from its "
+                  "exhaustive search for n in [8, 116]");
+  cmd->add_option("--profile", *profile, "With --design: the hardware profile (default nv2x)");
+  cmd->add_option("--flag-output", *flag_out,
+                  "With a split design: the diffuse map for stage 1, rgb white and the regime "
+                  "flag in alpha (.png)");
   cmd->add_option("--size", *size, "WxH of the output with --n (default 1x1)");
   cmd->add_option("--n-scale", *scale, "n = offset + scale * value for --n-map (default 1)");
   cmd->add_option("--n-offset", *offset, "see --n-scale (default 0)");
@@ -584,7 +656,12 @@ void RegisterTexture(CLI::App* pow, CliState& state) {
       state.exit_code = UsageError("expected --n-map IMG or --n N");
       return;
     }
+    if (m_opt->count() == 0 && design->empty()) {
+      state.exit_code = UsageError("expected --m M (or --design NAME)");
+      return;
+    }
     Diagnostics d;
+    if (!design->empty()) *m = 8;  // unused by a design; keeps the chain check below quiet
     auto chain = ChainFor(*chain_text, *m, &d);
     if (!chain || chain->shifts.empty()) {
       state.exit_code =
@@ -628,6 +705,11 @@ void RegisterTexture(CLI::App* pow, CliState& state) {
         return;
       }
     }
+    if (!design->empty()) {
+      state.exit_code =
+          WriteDesignTexture(map, rgb_img, *design, *profile, *out, *flag_out, *as_json);
+      return;
+    }
     auto r = TranslateTexture(map, *chain, &d);
     if (!r) {
       state.exit_code = DiagError(d, "translate failed");
@@ -643,18 +725,8 @@ void RegisterTexture(CLI::App* pow, CliState& state) {
           r->out_of_range, *m, r->max_n, where));
       return;
     }
-    FloatImage img;
-    img.width = r->width;
-    img.height = r->height;
-    img.channels = 4;
-    img.pixels.resize(static_cast<size_t>(img.width) * img.height * 4);
-    const float flat[3] = {128.0f / 255, 128.0f / 255, 1.0f};
-    for (size_t i = 0; i < r->alpha.size(); ++i) {
-      for (int c = 0; c < 3; ++c)
-        img.pixels[4 * i + c] = rgb_img ? rgb_img->pixels[i * rgb_img->channels + c] : flat[c];
-      img.pixels[4 * i + 3] = r->alpha[i] / 255.0f;  // exact: WriteImage rounds v*255 to nearest
-    }
-    std::string why = WriteImage(*out, img, PixelType::kUint8);
+    std::string why = WriteImage(
+        *out, RgbaImage(r->width, r->height, rgb_img, r->alpha, kFlatNormal), PixelType::kUint8);
     if (!why.empty()) {
       state.exit_code = UsageError(why);
       return;

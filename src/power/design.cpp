@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 
 #include "power/chain_eval.h"
 #include "power/fit.h"
@@ -298,6 +299,36 @@ std::optional<DesignResult> SearchDesign(const Design& d, const std::vector<doub
   for (const auto& s : states) r.entries.push_back(s.best);
   r.worst = worst_of();
   return r;
+}
+
+std::optional<DesignTexture> TranslateForDesign(const std::vector<float>& n, int width, int height,
+                                                const Design& d, double n_lo, double n_hi,
+                                                const Profile& p, Diagnostics* diags) {
+  std::vector<double> ns;
+  for (double v = std::ceil(n_lo); v <= n_hi; v += 1) ns.push_back(v);
+  auto r = SearchDesign(d, ns, p, diags);
+  if (!r) return std::nullopt;
+  DesignTexture t;
+  t.width = width;
+  t.height = height;
+  t.c = r->c;
+  t.alpha.assign(n.size(), 0);
+  if (d.low_prescale) t.flag.assign(n.size(), 0);
+  std::map<float, DesignEntry> cache;
+  for (size_t i = 0; i < n.size(); ++i) {
+    if (!std::isfinite(n[i]) || n[i] < n_lo || n[i] > n_hi) {
+      if (t.out_of_range++ == 0)
+        t.first_out_of_range = {static_cast<int>(i % static_cast<size_t>(std::max(width, 1))),
+                                static_cast<int>(i / static_cast<size_t>(std::max(width, 1)))};
+      continue;
+    }
+    auto it = cache.find(n[i]);
+    if (it == cache.end()) it = cache.emplace(n[i], BestTexelFor(d, r->c, n[i], p)).first;
+    t.alpha[i] = static_cast<uint8_t>(it->second.a_texel);
+    if (d.low_prescale) t.flag[i] = it->second.flag ? 255 : 0;
+  }
+  t.distinct_n = static_cast<int>(cache.size());
+  return t;
 }
 
 std::vector<Design> EnumerateDesigns(const std::vector<int>& ms,

@@ -19,8 +19,10 @@
 // integer steps, which tests prove equal to the reference interpreter (design_test.cpp).
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "common/diagnostic.h"
@@ -84,6 +86,24 @@ struct DesignEntry {
 };
 // The best texel (and regime) for one n under a fixed shared c, exhaustively (pow texture).
 DesignEntry BestTexelFor(const Design& d, int64_t c, double n, const Profile& p);
+
+struct DesignTexture {
+  int width = 0, height = 0;
+  std::vector<uint8_t> alpha;  // A' per texel (0 where n is out of range)
+  std::vector<uint8_t> flag;   // split: 255 high regime, 0 low (empty for other designs)
+  int64_t c = 0;               // the shared c (counts) the texels were chosen for
+  int64_t out_of_range = 0;    // texels with n outside [n_lo, n_hi] or not finite
+  std::pair<int, int> first_out_of_range{-1, -1};
+  int distinct_n = 0;
+};
+
+struct DesignResult;
+// The design's texels for a per-texel exponent map: c from the search over the integer n of
+// [n_lo, n_hi], then for each distinct n the best A' (and regime) under that c. T050 as
+// SearchDesign; n outside the range is counted, never clamped.
+std::optional<DesignTexture> TranslateForDesign(const std::vector<float>& n, int width, int height,
+                                                const Design& d, double n_lo, double n_hi,
+                                                const Profile& p, Diagnostics* diags);
 
 struct DesignResult {
   Design design;
