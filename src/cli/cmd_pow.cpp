@@ -17,6 +17,7 @@
 #include "power/fit.h"
 #include "power/quantize.h"
 #include "power/shader_gen.h"
+#include "power/table.h"
 #include "power/translate.h"
 #include "profile/profile.h"
 
@@ -176,16 +177,104 @@ void PrintDesignRows(const json& rows) {
                r["phong_ps11_fits"].get<bool>() ? "yes" : "no");
 }
 
-// Every named design over the integer n of [lo, hi] (pow table --per-pixel).
-std::optional<json> NamedDesignRows(const std::vector<double>& ns, const Profile& p,
-                                    Diagnostics* d) {
-  json rows = json::array();
-  for (const auto& design : NamedDesigns()) {
-    auto r = SearchDesign(design, ns, p, d);
-    if (!r) return std::nullopt;
-    rows.push_back(DesignJson(*r, p));
+json TableRowJson(const TableRow& r, const TableRequest& req) {
+  json row = FitJson(r.fit);
+  if (!r.quantized) return row;
+  row["profile"] = req.profile->name;
+  if (r.above_max_n) {
+    row["quantized"] = nullptr;  // A' > 1: not encodable with this chain
+    return row;
   }
-  return rows;
+  row["float_fit_error"] = r.float_fit_error;
+  if (req.per_pixel) {
+    row["fit_texel"] = r.fit_texel;
+    row["c"] = r.c;
+  } else {
+    row["a_prime"] = r.a_prime;
+    row["b_prime"] = r.b_prime;
+  }
+  if (!req.optimize) return row;
+  row["optimized_error"] = r.optimized_error;
+  if (req.per_pixel) {
+    row["optimized_texel"] = r.optimized_texel;
+    row["optimized_c"] = r.optimized_c;
+  } else {
+    row["optimized_a_prime"] = r.optimized_a_prime;
+    row["optimized_b_prime"] = r.optimized_b_prime;
+  }
+  return row;
+}
+
+std::string Cell(const TableRow& r, bool optimized) {
+  if (!r.quantized) return "-";
+  return fmt::format("{:.6f}", optimized ? r.optimized_error : r.float_fit_error);
+}
+
+// `pow table` output: JSON, CSV or the text table, then the per-pixel worst case and designs.
+void PrintTable(const PowerTable& t, const TableRequest& req, bool as_json, bool as_csv) {
+  const bool prof = req.profile.has_value();
+  json designs = json::array();
+  for (const auto& d : t.designs) designs.push_back(DesignJson(d, *req.profile));
+  if (as_json) {
+    json rows = json::array(), worst = json::array();
+    for (const auto& r : t.rows) rows.push_back(TableRowJson(r, req));
+    for (const auto& w : t.worst) {
+      json j = {{"m", w.m},         {"n_min", w.n_min},
+                {"n_max", w.n_max}, {"profile", req.profile->name},
+                {"c", w.c},         {"worst_float_fit_error", w.worst_fit}};
+      if (req.optimize) {
+        j["optimized_c"] = w.optimized_c;
+        j["worst_optimized_error"] = w.worst_optimized;
+      }
+      worst.push_back(j);
+    }
+    json out = {{"rows", rows}};
+    if (!worst.empty()) out["worst_case"] = worst;
+    if (!designs.empty()) out["designs"] = designs;
+    fmt::print("{}\n", out.dump(2));
+    return;
+  }
+  if (as_csv) {
+    fmt::print("m,n,a,b,k,max_error{}\n", prof ? ",float_fit_error,optimized_error" : "");
+    for (const auto& r : t.rows) {
+      fmt::print("{},{},{:.9g},{:.9g},{:.9g},{:.9g}", r.fit.m, r.fit.n, r.fit.a, r.fit.b, r.fit.k,
+                 r.fit.max_error);
+      if (prof)
+        fmt::print(",{},{}", r.above_max_n ? "-" : Cell(r, false),
+                   r.above_max_n || !req.optimize ? "-" : Cell(r, true));
+      fmt::print("\n");
+    }
+    return;
+  }
+  fmt::print("{:>3} {:>9} {:>11} {:>11} {:>9} {:>10}", "m", "n", "A", "B", "k", "max error");
+  if (prof)
+    fmt::print("  {:>12} {:>12}", fmt::format("{} fit", req.profile->name),
+               req.optimize ? "optimized" : "");
+  fmt::print("\n");
+  for (const auto& r : t.rows) {
+    fmt::print("{:>3} {:>9g} {:>11.6f} {:>11.6f} {:>9.6f} {:>10.6f}", r.fit.m, r.fit.n, r.fit.a,
+               r.fit.b, r.fit.k, r.fit.max_error);
+    if (prof) {
+      if (r.above_max_n)
+        fmt::print("  {:>12} {:>12}", "n > MaxN", "");
+      else
+        fmt::print("  {:>12} {:>12}", Cell(r, false), req.optimize ? Cell(r, true) : "");
+    }
+    fmt::print("\n");
+  }
+  for (const auto& w : t.worst)
+    fmt::print("worst over n in [{:g}, {:g}], m = {}: float-fit c = {:.6f}: {:.6f}{}\n", w.n_min,
+               w.n_max, w.m, w.c, w.worst_fit,
+               req.optimize
+                   ? fmt::format("; optimized c = {:.6f}: {:.6f}", w.optimized_c, w.worst_optimized)
+                   : "");
+  if (!designs.empty()) {
+    fmt::print(
+        "\ndesigns (exhaustive search on {}, integer n of the list; alpha ops after N.H, "
+        "ps.1.1 Phong fits 6):\n",
+        req.profile->name);
+    PrintDesignRows(designs);
+  }
 }
 
 void RegisterTable(CLI::App* pow, CliState& state) {
@@ -207,185 +296,36 @@ void RegisterTable(CLI::App* pow, CliState& state) {
   cmd->add_flag("--optimize", *optimize, "With --profile: search quantization-aware constants too");
   cmd->add_flag("--per-pixel", *per_pixel,
                 "With --profile: per-pixel form (8-bit A' texel, shared c optimized over all n "
-                "of the list for each m); adds a worst-case row");
+                "of the list for each m); adds a worst-case row and the designs of `pow search`");
   auto* fmt_json = cmd->add_flag("--json", *as_json, "Print JSON");
   cmd->add_flag("--csv", *as_csv, "Print CSV")->excludes(fmt_json);
   cmd->callback([=, &state] {
     std::string why;
+    TableRequest req;
     auto m_list = ParseIntList(*ms, &why);
-    if (!m_list) {
+    auto n_list = m_list ? ParseNumberList(*ns, &why) : std::nullopt;
+    if (!m_list || !n_list) {
       state.exit_code = UsageError(why);
       return;
     }
-    auto n_list = ParseNumberList(*ns, &why);
-    if (!n_list) {
-      state.exit_code = UsageError(why);
-      return;
-    }
-    std::optional<Profile> prof;
+    req.ms = *m_list;
+    req.ns = *n_list;
+    req.optimize = *optimize;
+    req.per_pixel = *per_pixel;
+    Diagnostics d;
     if (!profile->empty()) {
-      Diagnostics d;
-      prof = ResolveProfile(*profile, &d);
-      if (!prof) {
+      req.profile = ResolveProfile(*profile, &d);
+      if (!req.profile) {
         state.exit_code = DiagError(d, "unknown profile");
         return;
       }
-    } else if (*optimize || *per_pixel) {
-      state.exit_code = UsageError("--optimize and --per-pixel need --profile P");
+    }
+    auto table = BuildPowerTable(req, &d);
+    if (!table) {
+      state.exit_code = DiagError(d, "table failed");
       return;
     }
-    json rows = json::array();
-    json worst_rows = json::array();
-    json design_rows = json::array();
-    if (prof && *per_pixel && !prof->IsFloat()) {
-      std::vector<double> integer_ns;
-      for (double n : *n_list)
-        if (n == std::floor(n) && n >= 1) integer_ns.push_back(n);
-      if (!integer_ns.empty()) {
-        Diagnostics d;
-        auto dr = NamedDesignRows(integer_ns, *prof, &d);
-        if (!dr) {
-          state.exit_code = DiagError(d, "design search failed");
-          return;
-        }
-        design_rows = *dr;
-      }
-    }
-    for (int m : *m_list) {
-      std::optional<ModifierChain> chain;
-      std::optional<MaxNResult> maxn;
-      if (prof) {
-        if (!ChainLevels(m)) {
-          state.exit_code = UsageError(
-              fmt::format("expected m a power of two in [1, 64] with --profile, found {}", m));
-          return;
-        }
-        chain = UniformChain(m, 2);
-        maxn = MaxN(*chain, nullptr);
-      }
-      std::vector<double> pp_ns;
-      for (double n : *n_list) {
-        if (n < m) continue;  // m bounds the smallest usable n
-        FitOutcome f = Fit(n, m);
-        if (!f.fit) {
-          state.exit_code = DiagError(f.diagnostics, "fit failed");
-          return;
-        }
-        json row = FitJson(*f.fit);
-        if (prof) {
-          row["profile"] = prof->name;
-          if (n > maxn->max_n) {
-            row["quantized"] = nullptr;  // A' > 1: not encodable with this chain
-          } else if (*per_pixel) {
-            pp_ns.push_back(n);
-          } else {
-            Diagnostics d;
-            auto q =
-                OptimizeUniform(*f.fit, *chain, *prof, &d, *optimize ? kDefaultConstantWindow : 0);
-            if (!q) {
-              state.exit_code = DiagError(d, "quantized evaluation failed");
-              return;
-            }
-            row["float_fit_error"] = q->float_fit.error;
-            row["a_prime"] = q->float_fit.a_prime;
-            row["b_prime"] = q->float_fit.b_prime;
-            if (*optimize) {
-              row["optimized_error"] = q->optimized.error;
-              row["optimized_a_prime"] = q->optimized.a_prime;
-              row["optimized_b_prime"] = q->optimized.b_prime;
-            }
-          }
-        }
-        rows.push_back(row);
-      }
-      if (prof && *per_pixel && !pp_ns.empty()) {
-        Diagnostics d;
-        auto q = *optimize ? OptimizePerPixel(pp_ns, *chain, *prof, &d)
-                           : OptimizePerPixel(pp_ns, *chain, *prof, &d, 0, 0);
-        if (!q) {
-          state.exit_code = DiagError(d, "per-pixel evaluation failed");
-          return;
-        }
-        for (const auto& e : q->entries)
-          for (auto& row : rows)
-            if (row["m"] == m && row["n"] == e.n) {
-              row["float_fit_error"] = e.fit_error;
-              row["fit_texel"] = e.fit_texel;
-              row["c"] = q->c_fit;
-              if (*optimize) {
-                row["optimized_error"] = e.best_error;
-                row["optimized_texel"] = e.best_texel;
-                row["optimized_c"] = q->c_best;
-              }
-            }
-        json w = {{"m", m},
-                  {"n_min", pp_ns.front()},
-                  {"n_max", pp_ns.back()},
-                  {"profile", prof->name},
-                  {"c", q->c_fit},
-                  {"worst_float_fit_error", q->worst_fit}};
-        if (*optimize) {
-          w["optimized_c"] = q->c_best;
-          w["worst_optimized_error"] = q->worst_best;
-        }
-        worst_rows.push_back(w);
-      }
-    }
-    auto num = [](const json& j, const char* key) {
-      return j.contains(key) && j[key].is_number() ? fmt::format("{:.6f}", j[key].get<double>())
-                                                   : std::string("-");
-    };
-    if (*as_json) {
-      json out = {{"rows", rows}};
-      if (!worst_rows.empty()) out["worst_case"] = worst_rows;
-      if (!design_rows.empty()) out["designs"] = design_rows;
-      fmt::print("{}\n", out.dump(2));
-      return;
-    }
-    if (*as_csv) {
-      fmt::print("m,n,a,b,k,max_error{}\n", prof ? ",float_fit_error,optimized_error" : "");
-      for (const auto& r : rows) {
-        fmt::print("{},{},{:.9g},{:.9g},{:.9g},{:.9g}", r["m"].get<int>(), r["n"].get<double>(),
-                   r["a"].get<double>(), r["b"].get<double>(), r["k"].get<double>(),
-                   r["max_error"].get<double>());
-        if (prof) fmt::print(",{},{}", num(r, "float_fit_error"), num(r, "optimized_error"));
-        fmt::print("\n");
-      }
-      return;
-    }
-    fmt::print("{:>3} {:>9} {:>11} {:>11} {:>9} {:>10}", "m", "n", "A", "B", "k", "max error");
-    if (prof)
-      fmt::print("  {:>12} {:>12}", fmt::format("{} fit", prof->name),
-                 *optimize ? "optimized" : "");
-    fmt::print("\n");
-    for (const auto& r : rows) {
-      fmt::print("{:>3} {:>9g} {:>11.6f} {:>11.6f} {:>9.6f} {:>10.6f}", r["m"].get<int>(),
-                 r["n"].get<double>(), r["a"].get<double>(), r["b"].get<double>(),
-                 r["k"].get<double>(), r["max_error"].get<double>());
-      if (prof) {
-        if (r.contains("quantized") && r["quantized"].is_null())
-          fmt::print("  {:>12} {:>12}", "n > MaxN", "");
-        else
-          fmt::print("  {:>12} {:>12}", num(r, "float_fit_error"),
-                     *optimize ? num(r, "optimized_error") : "");
-      }
-      fmt::print("\n");
-    }
-    for (const auto& w : worst_rows)
-      fmt::print("worst over n in [{:g}, {:g}], m = {}: float-fit c = {:.6f}: {:.6f}{}\n",
-                 w["n_min"].get<double>(), w["n_max"].get<double>(), w["m"].get<int>(),
-                 w["c"].get<double>(), w["worst_float_fit_error"].get<double>(),
-                 *optimize
-                     ? fmt::format("; optimized c = {:.6f}: {:.6f}", w["optimized_c"].get<double>(),
-                                   w["worst_optimized_error"].get<double>())
-                     : "");
-    if (!design_rows.empty()) {
-      fmt::print(
-          "\ndesigns (exhaustive search on {}, integer n of the list; alpha ops after "
-          "N.H, ps.1.1 Phong fits 6):\n",
-          prof->name);
-      PrintDesignRows(design_rows);
-    }
+    PrintTable(*table, req, *as_json, *as_csv);
   });
 }
 

@@ -72,6 +72,221 @@ std::vector<Line> ChainLines(const ModifierChain& chain, bool per_pixel, const C
   return lines;
 }
 
+// Uniform n: the fit and the def constants A', B' (float fit or optimized), into g.
+bool UniformConstantsInto(const ShaderOptions& o, const ModifierChain& chain,
+                          const MaxNResult& maxn_r, GeneratedShader* gp,
+                          std::optional<PowerFit>* fit_out, Diagnostics* diags) {
+  const Profile& p = o.profile;
+  const MaxNResult* maxn = &maxn_r;
+  GeneratedShader& g = *gp;
+  std::optional<PowerFit>& fit = *fit_out;
+  double n = *o.n;
+  if (!std::isfinite(n) || n < o.m || n > maxn->max_n) {
+    Error(diags, "T040",
+          fmt::format("expected n in [m, MaxN] = [{}, {:.4f}] for chain {}, found {}", o.m,
+                      maxn->max_n, ChainText(chain), n));
+    return false;
+  }
+  FitOutcome f = Fit(n, o.m);
+  if (!f.fit) {
+    if (diags) diags->insert(diags->end(), f.diagnostics.begin(), f.diagnostics.end());
+    return false;
+  }
+  fit = f.fit;
+  auto q = OptimizeUniform(*fit, chain, p, diags, o.optimize ? kDefaultConstantWindow : 0);
+  if (!q) return false;
+  g.fit_error = fit->max_error;
+  g.float_fit_quantized_error = q->float_fit.error;
+  const UniformConstants& chosen = o.optimize ? q->optimized : q->float_fit;
+  g.quantized_error = chosen.error;
+  g.a_prime = chosen.a_prime;
+  g.b_prime = chosen.b_prime;
+  if (o.optimize && !p.IsFloat()) {
+    g.a_prime = DefValueForCount(static_cast<int64_t>(ConstantValue(chosen.a_prime, p)), p);
+    g.b_prime = DefValueForCount(static_cast<int64_t>(ConstantValue(chosen.b_prime, p)), p);
+  }
+  return true;
+}
+
+// Per-pixel n: the shared c (K^(-1/m) or optimized over the range) and its errors, into g.
+bool PerPixelConstantsInto(const ShaderOptions& o, const ModifierChain& chain,
+                           const MaxNResult& maxn_r, GeneratedShader* gp,
+                           std::vector<std::string>* notes_out, Diagnostics* diags) {
+  const Profile& p = o.profile;
+  const MaxNResult* maxn = &maxn_r;
+  GeneratedShader& g = *gp;
+  std::vector<std::string>& notes = *notes_out;
+  double lo = o.n_min > 0 ? o.n_min : o.m, hi = o.n_max > 0 ? o.n_max : maxn->max_n;
+  if (!(lo >= o.m && hi <= maxn->max_n && lo <= hi)) {
+    Error(diags, "T040",
+          fmt::format("expected the per-pixel n range inside [m, MaxN] = [{}, {:.4f}], "
+                      "found [{}, {}]",
+                      o.m, maxn->max_n, lo, hi));
+    return false;
+  }
+  std::vector<double> ns;
+  const double step = o.n_step > 0 ? o.n_step : 1;
+  for (double n = std::ceil(lo); n <= hi; n += step) ns.push_back(n);
+  if (ns.empty() || ns.front() != lo) ns.insert(ns.begin(), lo);
+  if (ns.back() != hi) ns.push_back(hi);
+  auto q = o.optimize ? OptimizePerPixel(ns, chain, p, diags)
+                      : OptimizePerPixel(ns, chain, p, diags, 0, 0);
+  if (!q) return false;
+  g.c = o.optimize && !p.IsFloat()
+            ? DefValueForCount(static_cast<int64_t>(ConstantValue(q->c_best, p)), p)
+            : q->c_fit;
+  g.float_fit_quantized_error = q->worst_fit;
+  g.quantized_error = o.optimize ? q->worst_best : q->worst_fit;
+  for (const auto& e : q->entries) g.fit_error = std::max(g.fit_error, e.exact_error);
+  if (o.optimize)
+    notes.push_back(
+        "A' texels must come from the same search (`ps1x pow texture` with the "
+        "same --profile and --optimize) for this c to pay off");
+  return true;
+}
+
+// The registers, defs, texture lines and slots of one shader while its layout is built.
+struct Layout {
+  const ShaderOptions& o;
+  const ModifierChain& chain;
+  bool per_pixel;
+  bool v14;
+  std::vector<Line> tex_lines;
+  std::vector<Def> defs;
+  std::vector<Slot> slots;
+  ChainRegs regs;
+  // Register names: ps.1.1-1.3 sample into t#, ps.1.4 into r# with texld (ps1x-reference.md 5).
+  std::string Tex(int s) const { return fmt::format("{}{}", v14 ? "r" : "t", s); }
+  void Sample(int s, const char* what) {
+    tex_lines.push_back(
+        {v14 ? fmt::format("texld r{}, t{}", s, s) : fmt::format("tex t{}", s), what});
+  }
+};
+
+// plain: x from stage 0 red, x^n in r0; step: lerp by sat(x + 1 - threshold)^n.
+bool LayoutPlainOrStep(Layout* l, Diagnostics* diags) {
+  const ShaderOptions& o = l->o;
+  const bool per_pixel = l->per_pixel, v14 = l->v14;
+  std::vector<Def>& defs = l->defs;
+  std::vector<Slot>& slots = l->slots;
+  ChainRegs& regs = l->regs;
+  const ModifierChain& chain = l->chain;
+  auto tex = [l](int s) { return l->Tex(s); };
+  auto sample = [l](int s, const char* what) { l->Sample(s, what); };
+  const std::string red_note = "x = t0.r in every channel (ps.1.1-1.3 have no .r selector, 6.4)";
+  sample(0, "x in red");
+  if (per_pixel) sample(1, "A' in alpha (ps1x pow texture)");
+  regs.t = "r0";
+  regs.a_tex = tex(1);
+  regs.x = v14 ? "r0.r" : "r0.a";
+  if (!v14) {
+    defs.push_back({2, {1, 0, 0, 0}, "selects red"});
+    Alone(&slots, {{"dp3 r0, t0, c2", red_note}});
+  }
+  if (o.use == ShaderUse::kPlain) {
+    regs.last_full = true;
+    Alone(&slots, ChainLines(chain, per_pixel, regs));
+    return true;
+  }
+  if (!(o.threshold > 0 && o.threshold <= 1)) {
+    Error(diags, "T042", fmt::format("expected a threshold in (0, 1], found {}", o.threshold));
+    return false;
+  }
+  defs.push_back({3, {0, 0, 0, 1 - o.threshold}, "a = 1 - threshold"});
+  defs.push_back({4, {o.high[0], o.high[1], o.high[2], 1}, "colour at and above the threshold"});
+  defs.push_back({5, {o.low[0], o.low[1], o.low[2], 0}, "colour well below it"});
+  Alone(&slots, {{fmt::format("add_sat r0.a, {}, c3.a", regs.x),
+                  "u = sat(x + 1 - threshold): 1 from the threshold up"}});
+  regs.x = "r0.a";
+  Alone(&slots, ChainLines(chain, per_pixel, regs));
+  Alone(&slots, {{"lrp r0.rgb, r0.a, c4, c5", "u^n selects between the colours"}});
+  return true;
+  return true;
+}
+
+// The article's Listing 14 layout (technique.md 5).
+bool LayoutPhong(Layout* l, Diagnostics* /*diags*/) {
+  const ShaderOptions& o = l->o;
+  const bool per_pixel = l->per_pixel, v14 = l->v14;
+  std::vector<Def>& defs = l->defs;
+  std::vector<Slot>& slots = l->slots;
+  ChainRegs& regs = l->regs;
+  const ModifierChain& chain = l->chain;
+  auto tex = [l](int s) { return l->Tex(s); };
+  auto sample = [l](int s, const char* what) { l->Sample(s, what); };
+  sample(0, per_pixel ? "normal map (rgb, 0.5(N+1)) and A' (alpha)" : "normal map (rgb)");
+  sample(1, "diffuse colour KDiff");
+  sample(2, "specular colour KSpec");
+  const std::string h = v14 ? "r4" : "r1", acc = v14 ? "r3" : "r0", spec = v14 ? "r2" : "r1",
+                    n = tex(0);
+  defs[0].v = {o.ambient[0], o.ambient[1], o.ambient[2], defs[0].v[3]};
+  defs[0].comment = std::string("rgb = KAmb LAmb, ") + defs[0].comment;
+  if (!per_pixel) {  // B' moves to c3: c1 and c2 are the seed's LDiff and LSpec
+    defs[1].reg = 3;
+    regs.c_b = "c3";
+  }
+  defs.push_back({1, {o.diffuse[0], o.diffuse[1], o.diffuse[2], 0}, "LDiff"});
+  defs.push_back({2, {o.specular[0], o.specular[1], o.specular[2], 0}, "LSpec"});
+  regs.t = h;
+  regs.x = h + ".a";
+  regs.a_tex = n;
+  Alone(&slots, {{fmt::format("dp3_sat {}, {}_bx2, v1_bx2", h, n),
+                  "N.H in every channel (v1 = 0.5(H+1)); its alpha feeds the chain"}});
+  std::vector<Line> vec = {
+      {fmt::format("dp3_sat {}.rgb, {}_bx2, v0_bx2", acc, n), "N.L (v0 = 0.5(L+1))"},
+      {fmt::format("mul {}.rgb, {}, c1", acc, acc), "LDiff (N.L)"},
+      {fmt::format("mul {}.rgb, {}, {}", acc, acc, tex(1)), "KDiff LDiff (N.L)"},
+      {fmt::format("mul {}.rgb, {}, c2", spec, tex(2)), "KSpec LSpec"}};
+  auto block = Pair(vec, ChainLines(chain, per_pixel, regs));
+  slots.insert(slots.end(), block.begin(), block.end());
+  Alone(&slots,
+        {{fmt::format("mad {}.rgb, {}, {}.a, {}", acc, spec, h, acc), "+ KSpec LSpec (N.H)^n"}});
+  slots.push_back({Line{fmt::format("add r0.rgb, {}, c0", acc), "+ KAmb LAmb"},
+                   Line{fmt::format("mov r0.a, {}.a", h), "(N.H)^n, for inspection"}});
+  return true;
+  return true;
+}
+
+// Spotlight cone falloff times the diffuse term.
+bool LayoutSpot(Layout* l, Diagnostics* diags) {
+  const ShaderOptions& o = l->o;
+  const bool per_pixel = l->per_pixel, v14 = l->v14;
+  std::vector<Def>& defs = l->defs;
+  std::vector<Slot>& slots = l->slots;
+  ChainRegs& regs = l->regs;
+  const ModifierChain& chain = l->chain;
+  auto tex = [l](int s) { return l->Tex(s); };
+  auto sample = [l](int s, const char* what) { l->Sample(s, what); };
+  sample(0, per_pixel ? "normal map (rgb, 0.5(N+1)) and A' (alpha)" : "normal map (rgb)");
+  double len = std::sqrt(o.spot_axis[0] * o.spot_axis[0] + o.spot_axis[1] * o.spot_axis[1] +
+                         o.spot_axis[2] * o.spot_axis[2]);
+  if (!(len > 0) || !std::isfinite(len)) {
+    Error(diags, "T042", "expected a non-zero spot axis, found (0, 0, 0)");
+    return false;
+  }
+  const std::string cone = v14 ? "r4" : "r0", diff = v14 ? "r5" : "r1";
+  defs.push_back({2, {o.light[0], o.light[1], o.light[2], 0}, "light colour"});
+  defs.push_back({3,
+                  {o.spot_axis[0] / len, o.spot_axis[1] / len, o.spot_axis[2] / len, 0},
+                  "spot axis, surface-to-light direction (normalized)"});
+  regs.t = cone;
+  regs.x = cone + ".a";
+  regs.a_tex = tex(0);
+  Alone(&slots, {{fmt::format("dp3_sat {}, v0_bx2, c3", cone),
+                  "cos(angle to the axis) in every channel (v0 = 0.5(L+1))"}});
+  std::vector<Line> vec = {{fmt::format("dp3_sat {}.rgb, {}_bx2, v0_bx2", diff, tex(0)), "N.L"},
+                           {fmt::format("mul {}.rgb, {}, c2", diff, diff), "light N.L"}};
+  auto block = Pair(vec, ChainLines(chain, per_pixel, regs));
+  slots.insert(slots.end(), block.begin(), block.end());
+  if (v14)
+    slots.push_back({Line{fmt::format("mul r0.rgb, {}, {}.a", diff, cone), "times the falloff"},
+                     Line{fmt::format("mov r0.a, {}.a", cone), "the falloff"}});
+  else
+    Alone(&slots, {{fmt::format("mul r0.rgb, {}, {}.a", diff, cone), "times the falloff"}});
+  return true;
+  return true;
+}
+
 }  // namespace
 
 std::optional<ShaderUse> ParseShaderUse(const std::string& name) {
@@ -124,174 +339,26 @@ std::optional<GeneratedShader> GeneratePowerShader(const ShaderOptions& o, Diagn
   // Constants and their quantized errors.
   std::optional<PowerFit> fit;
   std::vector<std::string> notes;
-  if (!per_pixel) {
-    double n = *o.n;
-    if (!std::isfinite(n) || n < o.m || n > maxn->max_n) {
-      Error(diags, "T040",
-            fmt::format("expected n in [m, MaxN] = [{}, {:.4f}] for chain {}, found {}", o.m,
-                        maxn->max_n, ChainText(chain), n));
-      return std::nullopt;
-    }
-    FitOutcome f = Fit(n, o.m);
-    if (!f.fit) {
-      if (diags) diags->insert(diags->end(), f.diagnostics.begin(), f.diagnostics.end());
-      return std::nullopt;
-    }
-    fit = f.fit;
-    auto q = OptimizeUniform(*fit, chain, p, diags, o.optimize ? kDefaultConstantWindow : 0);
-    if (!q) return std::nullopt;
-    g.fit_error = fit->max_error;
-    g.float_fit_quantized_error = q->float_fit.error;
-    const UniformConstants& chosen = o.optimize ? q->optimized : q->float_fit;
-    g.quantized_error = chosen.error;
-    g.a_prime = chosen.a_prime;
-    g.b_prime = chosen.b_prime;
-    if (o.optimize && !p.IsFloat()) {
-      g.a_prime = DefValueForCount(static_cast<int64_t>(ConstantValue(chosen.a_prime, p)), p);
-      g.b_prime = DefValueForCount(static_cast<int64_t>(ConstantValue(chosen.b_prime, p)), p);
-    }
-  } else {
-    double lo = o.n_min > 0 ? o.n_min : o.m, hi = o.n_max > 0 ? o.n_max : maxn->max_n;
-    if (!(lo >= o.m && hi <= maxn->max_n && lo <= hi)) {
-      Error(diags, "T040",
-            fmt::format("expected the per-pixel n range inside [m, MaxN] = [{}, {:.4f}], "
-                        "found [{}, {}]",
-                        o.m, maxn->max_n, lo, hi));
-      return std::nullopt;
-    }
-    std::vector<double> ns;
-    const double step = o.n_step > 0 ? o.n_step : 1;
-    for (double n = std::ceil(lo); n <= hi; n += step) ns.push_back(n);
-    if (ns.empty() || ns.front() != lo) ns.insert(ns.begin(), lo);
-    if (ns.back() != hi) ns.push_back(hi);
-    auto q = o.optimize ? OptimizePerPixel(ns, chain, p, diags)
-                        : OptimizePerPixel(ns, chain, p, diags, 0, 0);
-    if (!q) return std::nullopt;
-    g.c = o.optimize && !p.IsFloat()
-              ? DefValueForCount(static_cast<int64_t>(ConstantValue(q->c_best, p)), p)
-              : q->c_fit;
-    g.float_fit_quantized_error = q->worst_fit;
-    g.quantized_error = o.optimize ? q->worst_best : q->worst_fit;
-    for (const auto& e : q->entries) g.fit_error = std::max(g.fit_error, e.exact_error);
-    if (o.optimize)
-      notes.push_back(
-          "A' texels must come from the same search (`ps1x pow texture` with the "
-          "same --profile and --optimize) for this c to pay off");
-  }
+  if (per_pixel ? !PerPixelConstantsInto(o, chain, *maxn, &g, &notes, diags)
+                : !UniformConstantsInto(o, chain, *maxn, &g, &fit, diags))
+    return std::nullopt;
 
-  // Register names: ps.1.1-1.3 sample into t#, ps.1.4 into r# with texld (ps1x-reference.md 5).
-  auto tex = [&](int s) { return fmt::format("{}{}", v14 ? "r" : "t", s); };
-  std::vector<Line> tex_lines;
-  auto sample = [&](int s, const char* what) {
-    tex_lines.push_back(
-        {v14 ? fmt::format("texld r{}, t{}", s, s) : fmt::format("tex t{}", s), what});
-  };
-  std::vector<Def> defs;
-  std::vector<Slot> slots;
-  const std::string red_note = "x = t0.r in every channel (ps.1.1-1.3 have no .r selector, 6.4)";
-  ChainRegs regs;
-  regs.c_a = "c0";
-  regs.c_b = "c1";
+  Layout l{o, chain, per_pixel, v14, {}, {}, {}, {}};
+  l.regs.c_a = "c0";
+  l.regs.c_b = "c1";
   if (per_pixel)
-    defs.push_back({0, {0, 0, 0, g.c}, "a = K^(-1/m), shared by every pixel (technique.md 4)"});
+    l.defs.push_back({0, {0, 0, 0, g.c}, "a = K^(-1/m), shared by every pixel (technique.md 4)"});
   else {
-    defs.push_back({0, {0, 0, 0, g.a_prime}, "a = A' = A K^(-1/m)"});
-    defs.push_back({1, {0, 0, 0, g.b_prime}, "a = B' = B K^(-1/m)"});
+    l.defs.push_back({0, {0, 0, 0, g.a_prime}, "a = A' = A K^(-1/m)"});
+    l.defs.push_back({1, {0, 0, 0, g.b_prime}, "a = B' = B K^(-1/m)"});
   }
-  switch (o.use) {
-    case ShaderUse::kPlain:
-    case ShaderUse::kStep: {
-      sample(0, "x in red");
-      if (per_pixel) sample(1, "A' in alpha (ps1x pow texture)");
-      regs.t = "r0";
-      regs.a_tex = tex(1);
-      regs.x = v14 ? "r0.r" : "r0.a";
-      if (!v14) {
-        defs.push_back({2, {1, 0, 0, 0}, "selects red"});
-        Alone(&slots, {{"dp3 r0, t0, c2", red_note}});
-      }
-      if (o.use == ShaderUse::kPlain) {
-        regs.last_full = true;
-        Alone(&slots, ChainLines(chain, per_pixel, regs));
-        break;
-      }
-      if (!(o.threshold > 0 && o.threshold <= 1)) {
-        Error(diags, "T042", fmt::format("expected a threshold in (0, 1], found {}", o.threshold));
-        return std::nullopt;
-      }
-      defs.push_back({3, {0, 0, 0, 1 - o.threshold}, "a = 1 - threshold"});
-      defs.push_back(
-          {4, {o.high[0], o.high[1], o.high[2], 1}, "colour at and above the threshold"});
-      defs.push_back({5, {o.low[0], o.low[1], o.low[2], 0}, "colour well below it"});
-      Alone(&slots, {{fmt::format("add_sat r0.a, {}, c3.a", regs.x),
-                      "u = sat(x + 1 - threshold): 1 from the threshold up"}});
-      regs.x = "r0.a";
-      Alone(&slots, ChainLines(chain, per_pixel, regs));
-      Alone(&slots, {{"lrp r0.rgb, r0.a, c4, c5", "u^n selects between the colours"}});
-      break;
-    }
-    case ShaderUse::kPhong: {
-      sample(0, per_pixel ? "normal map (rgb, 0.5(N+1)) and A' (alpha)" : "normal map (rgb)");
-      sample(1, "diffuse colour KDiff");
-      sample(2, "specular colour KSpec");
-      const std::string h = v14 ? "r4" : "r1", acc = v14 ? "r3" : "r0", spec = v14 ? "r2" : "r1",
-                        n = tex(0);
-      defs[0].v = {o.ambient[0], o.ambient[1], o.ambient[2], defs[0].v[3]};
-      defs[0].comment = std::string("rgb = KAmb LAmb, ") + defs[0].comment;
-      if (!per_pixel) {  // B' moves to c3: c1 and c2 are the seed's LDiff and LSpec
-        defs[1].reg = 3;
-        regs.c_b = "c3";
-      }
-      defs.push_back({1, {o.diffuse[0], o.diffuse[1], o.diffuse[2], 0}, "LDiff"});
-      defs.push_back({2, {o.specular[0], o.specular[1], o.specular[2], 0}, "LSpec"});
-      regs.t = h;
-      regs.x = h + ".a";
-      regs.a_tex = n;
-      Alone(&slots, {{fmt::format("dp3_sat {}, {}_bx2, v1_bx2", h, n),
-                      "N.H in every channel (v1 = 0.5(H+1)); its alpha feeds the chain"}});
-      std::vector<Line> vec = {
-          {fmt::format("dp3_sat {}.rgb, {}_bx2, v0_bx2", acc, n), "N.L (v0 = 0.5(L+1))"},
-          {fmt::format("mul {}.rgb, {}, c1", acc, acc), "LDiff (N.L)"},
-          {fmt::format("mul {}.rgb, {}, {}", acc, acc, tex(1)), "KDiff LDiff (N.L)"},
-          {fmt::format("mul {}.rgb, {}, c2", spec, tex(2)), "KSpec LSpec"}};
-      auto block = Pair(vec, ChainLines(chain, per_pixel, regs));
-      slots.insert(slots.end(), block.begin(), block.end());
-      Alone(&slots, {{fmt::format("mad {}.rgb, {}, {}.a, {}", acc, spec, h, acc),
-                      "+ KSpec LSpec (N.H)^n"}});
-      slots.push_back({Line{fmt::format("add r0.rgb, {}, c0", acc), "+ KAmb LAmb"},
-                       Line{fmt::format("mov r0.a, {}.a", h), "(N.H)^n, for inspection"}});
-      break;
-    }
-    case ShaderUse::kSpot: {
-      sample(0, per_pixel ? "normal map (rgb, 0.5(N+1)) and A' (alpha)" : "normal map (rgb)");
-      double len = std::sqrt(o.spot_axis[0] * o.spot_axis[0] + o.spot_axis[1] * o.spot_axis[1] +
-                             o.spot_axis[2] * o.spot_axis[2]);
-      if (!(len > 0) || !std::isfinite(len)) {
-        Error(diags, "T042", "expected a non-zero spot axis, found (0, 0, 0)");
-        return std::nullopt;
-      }
-      const std::string cone = v14 ? "r4" : "r0", diff = v14 ? "r5" : "r1";
-      defs.push_back({2, {o.light[0], o.light[1], o.light[2], 0}, "light colour"});
-      defs.push_back({3,
-                      {o.spot_axis[0] / len, o.spot_axis[1] / len, o.spot_axis[2] / len, 0},
-                      "spot axis, surface-to-light direction (normalized)"});
-      regs.t = cone;
-      regs.x = cone + ".a";
-      regs.a_tex = tex(0);
-      Alone(&slots, {{fmt::format("dp3_sat {}, v0_bx2, c3", cone),
-                      "cos(angle to the axis) in every channel (v0 = 0.5(L+1))"}});
-      std::vector<Line> vec = {{fmt::format("dp3_sat {}.rgb, {}_bx2, v0_bx2", diff, tex(0)), "N.L"},
-                               {fmt::format("mul {}.rgb, {}, c2", diff, diff), "light N.L"}};
-      auto block = Pair(vec, ChainLines(chain, per_pixel, regs));
-      slots.insert(slots.end(), block.begin(), block.end());
-      if (v14)
-        slots.push_back({Line{fmt::format("mul r0.rgb, {}, {}.a", diff, cone), "times the falloff"},
-                         Line{fmt::format("mov r0.a, {}.a", cone), "the falloff"}});
-      else
-        Alone(&slots, {{fmt::format("mul r0.rgb, {}, {}.a", diff, cone), "times the falloff"}});
-      break;
-    }
-  }
+  const bool laid_out = o.use == ShaderUse::kPhong  ? LayoutPhong(&l, diags)
+                        : o.use == ShaderUse::kSpot ? LayoutSpot(&l, diags)
+                                                    : LayoutPlainOrStep(&l, diags);
+  if (!laid_out) return std::nullopt;
+  const std::vector<Slot>& slots = l.slots;
+  const std::vector<Line>& tex_lines = l.tex_lines;
+  const std::vector<Def>& defs = l.defs;
 
   g.arithmetic_slots = static_cast<int>(slots.size());
   g.texture_stages = static_cast<int>(tex_lines.size());
