@@ -1,5 +1,5 @@
-// `ps1x pow fit|table|maxn|texture|shader`: the seed's technique as a toolkit (issue 5,
-// docs/technique.md): the minimax fit, its tables, the largest exponent a modifier chain reaches,
+// `ps1x pow fit|table|search|maxn|texture|shader`: the article's technique as a toolkit
+// (docs/technique.md): the minimax fit, its tables, the largest exponent a modifier chain reaches,
 // per-texel A' textures, quantization-aware constants and generated ps.1.x shaders.
 // Exit 0 ok, 2 bad input (one line on stderr); every output file is written atomically.
 #include <fmt/format.h>
@@ -329,6 +329,26 @@ void RegisterTable(CLI::App* pow, CliState& state) {
   });
 }
 
+// "none,bias2,inv4" -> prescales; nullopt with a reason naming `flag`.
+std::optional<std::vector<Prescale>> ParsePrescales(const std::string& text, const char* flag,
+                                                    std::string* why) {
+  std::vector<Prescale> out;
+  for (size_t start = 0; start <= text.size();) {
+    size_t comma = text.find(',', start);
+    std::string item = text.substr(start, comma == std::string::npos ? comma : comma - start);
+    auto p = ParsePrescale(item);
+    if (!p) {
+      *why =
+          fmt::format("expected {} none, bias2 or inv4 (comma-separated), found '{}'", flag, item);
+      return std::nullopt;
+    }
+    out.push_back(*p);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return out;
+}
+
 void RegisterSearch(CLI::App* pow, CliState& state) {
   auto* cmd = pow->add_subcommand(
       "search",
@@ -347,8 +367,12 @@ void RegisterSearch(CLI::App* pow, CliState& state) {
   cmd->add_option("--n", *ns, "Integer exponents, list or range (default 8:116)");
   cmd->add_option("--m", *ms, "List of m, powers of two (default 8,16)");
   cmd->add_option("--prescale", *prescales, "Prescales: none, bias2, inv4 (default all)");
+  auto split_low = std::make_shared<std::string>("none");
   cmd->add_flag("--split", *split,
-                "cnd split: a flag texel picks 1-x (low n) or the prescale (high n)");
+                "cnd split: a flag texel picks the --split-low prescale (low n) or --prescale "
+                "(high n)");
+  cmd->add_option("--split-low", *split_low,
+                  "With --split: prescales of the low regime (default none, i.e. 1-x)");
   cmd->add_flag("--texel-c", *texel_c, "c from a second texel channel instead of a def");
   cmd->add_option("--max-shift", *max_shift, "Largest shift per instruction: 2 = _x4 (default)");
   cmd->add_option("--top", *top, "Rows to print, best first (default 10)");
@@ -361,20 +385,11 @@ void RegisterSearch(CLI::App* pow, CliState& state) {
       state.exit_code = UsageError(why);
       return;
     }
-    std::vector<Prescale> pres;
-    for (size_t start = 0; start <= prescales->size();) {
-      size_t comma = prescales->find(',', start);
-      std::string item =
-          prescales->substr(start, comma == std::string::npos ? comma : comma - start);
-      auto pr = ParsePrescale(item);
-      if (!pr) {
-        state.exit_code =
-            UsageError(fmt::format("expected --prescale none, bias2 or inv4, found '{}'", item));
-        return;
-      }
-      pres.push_back(*pr);
-      if (comma == std::string::npos) break;
-      start = comma + 1;
+    auto pres = ParsePrescales(*prescales, "--prescale", &why);
+    auto split_lows = pres ? ParsePrescales(*split_low, "--split-low", &why) : std::nullopt;
+    if (!pres || !split_lows) {
+      state.exit_code = UsageError(why);
+      return;
     }
     if (*max_shift < 0 || *max_shift > 3 || *top < 1) {
       state.exit_code = UsageError(fmt::format(
@@ -389,12 +404,18 @@ void RegisterSearch(CLI::App* pow, CliState& state) {
     }
     double n_max = 0;
     for (double n : *n_list) n_max = std::max(n_max, n);
-    std::vector<Design> designs = EnumerateDesigns(*m_list, pres, *texel_c, *max_shift, n_max);
-    if (*split)
-      for (auto& design : designs) {
-        design.low_prescale = Prescale::kNone;
-        design.name = "split-" + design.name;
-      }
+    std::vector<Design> designs = EnumerateDesigns(*m_list, *pres, *texel_c, *max_shift, n_max);
+    if (*split) {
+      std::vector<Design> splits;
+      for (Prescale low : *split_lows)
+        for (Design design : designs) {
+          if (design.prescale == low) continue;
+          design.low_prescale = low;
+          design.name = fmt::format("split-{}-{}", PrescaleName(low), design.name);
+          splits.push_back(design);
+        }
+      designs = splits;
+    }
     std::vector<DesignResult> results;
     DesignSearchOptions o;
     for (const auto& design : designs) {
@@ -557,7 +578,7 @@ int WriteDesignTexture(const ExponentMap& map, const std::optional<FloatImage>& 
 void RegisterTexture(CLI::App* pow, CliState& state) {
   auto* cmd = pow->add_subcommand("texture",
                                   "Translate a per-texel exponent map into A' in an "
-                                  "8-bit alpha channel (the seed's TranslateTexture)");
+                                  "8-bit alpha channel (the article's TranslateTexture)");
   auto n_map = std::make_shared<std::string>();
   auto n_const = std::make_shared<double>(0);
   auto m = std::make_shared<int>(8);
@@ -827,9 +848,10 @@ void RegisterShader(CLI::App* pow, CliState& state) {
 }  // namespace
 
 void RegisterPowCommand(CLI::App& app, CliState& state) {
-  auto* pow = app.add_subcommand("pow",
-                                 "The seed's non-integer power function: fit, tables, max n, "
-                                 "translate texture, shader generator");
+  auto* pow = app.add_subcommand(
+      "pow",
+      "The non-integer power function of Beaudoin & Guardado (ShaderX 2002): fit, "
+      "tables, design search, max n, translate texture, shader generator");
   pow->require_subcommand(1);
   RegisterFit(pow, state);
   RegisterTable(pow, state);

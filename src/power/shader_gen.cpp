@@ -161,23 +161,20 @@ struct Layout {
     tex_lines.push_back(
         {v14 ? fmt::format("texld r{}, t{}", s, s) : fmt::format("tex t{}", s), what});
   }
+  // plain: x from stage 0 red, x^n in r0; step: lerp by sat(x + 1 - threshold)^n.
+  bool PlainOrStep(Diagnostics* diags);
+  // The article's Listing 14 layout (technique.md 5).
+  void Phong();
+  // Spotlight cone falloff times the diffuse term.
+  bool Spot(Diagnostics* diags);
 };
 
-// plain: x from stage 0 red, x^n in r0; step: lerp by sat(x + 1 - threshold)^n.
-bool LayoutPlainOrStep(Layout* l, Diagnostics* diags) {
-  const ShaderOptions& o = l->o;
-  const bool per_pixel = l->per_pixel, v14 = l->v14;
-  std::vector<Def>& defs = l->defs;
-  std::vector<Slot>& slots = l->slots;
-  ChainRegs& regs = l->regs;
-  const ModifierChain& chain = l->chain;
-  auto tex = [l](int s) { return l->Tex(s); };
-  auto sample = [l](int s, const char* what) { l->Sample(s, what); };
+bool Layout::PlainOrStep(Diagnostics* diags) {
   const std::string red_note = "x = t0.r in every channel (ps.1.1-1.3 have no .r selector, 6.4)";
-  sample(0, "x in red");
-  if (per_pixel) sample(1, "A' in alpha (ps1x pow texture)");
+  Sample(0, "x in red");
+  if (per_pixel) Sample(1, "A' in alpha (ps1x pow texture)");
   regs.t = "r0";
-  regs.a_tex = tex(1);
+  regs.a_tex = Tex(1);
   regs.x = v14 ? "r0.r" : "r0.a";
   if (!v14) {
     defs.push_back({2, {1, 0, 0, 0}, "selects red"});
@@ -201,24 +198,14 @@ bool LayoutPlainOrStep(Layout* l, Diagnostics* diags) {
   Alone(&slots, ChainLines(chain, per_pixel, regs));
   Alone(&slots, {{"lrp r0.rgb, r0.a, c4, c5", "u^n selects between the colours"}});
   return true;
-  return true;
 }
 
-// The article's Listing 14 layout (technique.md 5).
-bool LayoutPhong(Layout* l, Diagnostics* /*diags*/) {
-  const ShaderOptions& o = l->o;
-  const bool per_pixel = l->per_pixel, v14 = l->v14;
-  std::vector<Def>& defs = l->defs;
-  std::vector<Slot>& slots = l->slots;
-  ChainRegs& regs = l->regs;
-  const ModifierChain& chain = l->chain;
-  auto tex = [l](int s) { return l->Tex(s); };
-  auto sample = [l](int s, const char* what) { l->Sample(s, what); };
-  sample(0, per_pixel ? "normal map (rgb, 0.5(N+1)) and A' (alpha)" : "normal map (rgb)");
-  sample(1, "diffuse colour KDiff");
-  sample(2, "specular colour KSpec");
+void Layout::Phong() {
+  Sample(0, per_pixel ? "normal map (rgb, 0.5(N+1)) and A' (alpha)" : "normal map (rgb)");
+  Sample(1, "diffuse colour KDiff");
+  Sample(2, "specular colour KSpec");
   const std::string h = v14 ? "r4" : "r1", acc = v14 ? "r3" : "r0", spec = v14 ? "r2" : "r1",
-                    n = tex(0);
+                    n = Tex(0);
   defs[0].v = {o.ambient[0], o.ambient[1], o.ambient[2], defs[0].v[3]};
   defs[0].comment = std::string("rgb = KAmb LAmb, ") + defs[0].comment;
   if (!per_pixel) {  // B' moves to c3: c1 and c2 are the seed's LDiff and LSpec
@@ -235,29 +222,18 @@ bool LayoutPhong(Layout* l, Diagnostics* /*diags*/) {
   std::vector<Line> vec = {
       {fmt::format("dp3_sat {}.rgb, {}_bx2, v0_bx2", acc, n), "N.L (v0 = 0.5(L+1))"},
       {fmt::format("mul {}.rgb, {}, c1", acc, acc), "LDiff (N.L)"},
-      {fmt::format("mul {}.rgb, {}, {}", acc, acc, tex(1)), "KDiff LDiff (N.L)"},
-      {fmt::format("mul {}.rgb, {}, c2", spec, tex(2)), "KSpec LSpec"}};
+      {fmt::format("mul {}.rgb, {}, {}", acc, acc, Tex(1)), "KDiff LDiff (N.L)"},
+      {fmt::format("mul {}.rgb, {}, c2", spec, Tex(2)), "KSpec LSpec"}};
   auto block = Pair(vec, ChainLines(chain, per_pixel, regs));
   slots.insert(slots.end(), block.begin(), block.end());
   Alone(&slots,
         {{fmt::format("mad {}.rgb, {}, {}.a, {}", acc, spec, h, acc), "+ KSpec LSpec (N.H)^n"}});
   slots.push_back({Line{fmt::format("add r0.rgb, {}, c0", acc), "+ KAmb LAmb"},
                    Line{fmt::format("mov r0.a, {}.a", h), "(N.H)^n, for inspection"}});
-  return true;
-  return true;
 }
 
-// Spotlight cone falloff times the diffuse term.
-bool LayoutSpot(Layout* l, Diagnostics* diags) {
-  const ShaderOptions& o = l->o;
-  const bool per_pixel = l->per_pixel, v14 = l->v14;
-  std::vector<Def>& defs = l->defs;
-  std::vector<Slot>& slots = l->slots;
-  ChainRegs& regs = l->regs;
-  const ModifierChain& chain = l->chain;
-  auto tex = [l](int s) { return l->Tex(s); };
-  auto sample = [l](int s, const char* what) { l->Sample(s, what); };
-  sample(0, per_pixel ? "normal map (rgb, 0.5(N+1)) and A' (alpha)" : "normal map (rgb)");
+bool Layout::Spot(Diagnostics* diags) {
+  Sample(0, per_pixel ? "normal map (rgb, 0.5(N+1)) and A' (alpha)" : "normal map (rgb)");
   double len = std::sqrt(o.spot_axis[0] * o.spot_axis[0] + o.spot_axis[1] * o.spot_axis[1] +
                          o.spot_axis[2] * o.spot_axis[2]);
   if (!(len > 0) || !std::isfinite(len)) {
@@ -271,10 +247,10 @@ bool LayoutSpot(Layout* l, Diagnostics* diags) {
                   "spot axis, surface-to-light direction (normalized)"});
   regs.t = cone;
   regs.x = cone + ".a";
-  regs.a_tex = tex(0);
+  regs.a_tex = Tex(0);
   Alone(&slots, {{fmt::format("dp3_sat {}, v0_bx2, c3", cone),
                   "cos(angle to the axis) in every channel (v0 = 0.5(L+1))"}});
-  std::vector<Line> vec = {{fmt::format("dp3_sat {}.rgb, {}_bx2, v0_bx2", diff, tex(0)), "N.L"},
+  std::vector<Line> vec = {{fmt::format("dp3_sat {}.rgb, {}_bx2, v0_bx2", diff, Tex(0)), "N.L"},
                            {fmt::format("mul {}.rgb, {}, c2", diff, diff), "light N.L"}};
   auto block = Pair(vec, ChainLines(chain, per_pixel, regs));
   slots.insert(slots.end(), block.begin(), block.end());
@@ -283,7 +259,6 @@ bool LayoutSpot(Layout* l, Diagnostics* diags) {
                      Line{fmt::format("mov r0.a, {}.a", cone), "the falloff"}});
   else
     Alone(&slots, {{fmt::format("mul r0.rgb, {}, {}.a", diff, cone), "times the falloff"}});
-  return true;
   return true;
 }
 
@@ -352,10 +327,10 @@ std::optional<GeneratedShader> GeneratePowerShader(const ShaderOptions& o, Diagn
     l.defs.push_back({0, {0, 0, 0, g.a_prime}, "a = A' = A K^(-1/m)"});
     l.defs.push_back({1, {0, 0, 0, g.b_prime}, "a = B' = B K^(-1/m)"});
   }
-  const bool laid_out = o.use == ShaderUse::kPhong  ? LayoutPhong(&l, diags)
-                        : o.use == ShaderUse::kSpot ? LayoutSpot(&l, diags)
-                                                    : LayoutPlainOrStep(&l, diags);
-  if (!laid_out) return std::nullopt;
+  if (o.use == ShaderUse::kPhong)
+    l.Phong();
+  else if (!(o.use == ShaderUse::kSpot ? l.Spot(diags) : l.PlainOrStep(diags)))
+    return std::nullopt;
   const std::vector<Slot>& slots = l.slots;
   const std::vector<Line>& tex_lines = l.tex_lines;
   const std::vector<Def>& defs = l.defs;
