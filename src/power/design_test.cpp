@@ -125,6 +125,35 @@ TEST(Design, Refusals) {
   EXPECT_EQ(d2.back().code, "T043");
 }
 
+// pow texture --design: the texel of each n is the search's (same c), n outside the range is
+// counted and left 0, and the flag follows the regime.
+TEST(Design, TranslateForDesignUsesTheSearchTexels) {
+  const Design& d = *FindDesign("split");
+  std::vector<double> ns;
+  for (int n = 8; n <= 116; ++n) ns.push_back(n);
+  auto r = SearchDesign(d, ns, Nv2x(), nullptr);
+  ASSERT_TRUE(r);
+  std::vector<float> map = {8, 9, 50, 116, 7.5f, 117, NAN, 116};
+  auto t = TranslateForDesign(map, 4, 2, d, 8, 116, Nv2x(), nullptr);
+  ASSERT_TRUE(t);
+  EXPECT_EQ(t->c, r->c);
+  EXPECT_EQ(t->out_of_range, 3);
+  EXPECT_EQ(t->first_out_of_range, std::make_pair(0, 1));  // 7.5 at (0, 1)
+  EXPECT_EQ(t->distinct_n, 4);                             // 8, 9, 50, 116
+  const int index[] = {0, 1, 2, 3};
+  for (int i : index) {
+    const DesignEntry& e = r->entries[static_cast<size_t>(map[i] - 8)];
+    EXPECT_EQ(t->alpha[i], e.a_texel) << "n=" << map[i];
+    EXPECT_EQ(t->flag[i], e.flag ? 255 : 0) << "n=" << map[i];
+  }
+  EXPECT_EQ(t->alpha[4], 0);
+  EXPECT_EQ(t->alpha[5], 0);
+  // Designs without a split carry no flag.
+  auto u = TranslateForDesign({50}, 1, 1, *FindDesign("pre2"), 8, 116, Nv2x(), nullptr);
+  ASSERT_TRUE(u);
+  EXPECT_TRUE(u->flag.empty());
+}
+
 #if defined(PS1X_POWER_HAVE_PARSER) && defined(PS1X_POWER_HAVE_VALIDATOR) && \
     defined(PS1X_POWER_HAVE_REFERENCE)
 // A 256x256 frame: pixel (x, y) samples x on stage 0 (red), A' = y on stage 1 (alpha) and the
