@@ -116,6 +116,9 @@ const std::vector<Design>& NamedDesigns() {
       Make("pre2",
            "m = 16: x prescaled exactly by 2 (mov_x2_sat x_bias), mad_x4_sat, 3 mul, mul_x2",
            Prescale::kBias2, {2, 0, 0, 0, 1}),
+      Make("pre2-r200",
+           "m = 16, the r200 search's best: mov_x2_sat x_bias, mad_x2_sat, 3 mul_x2, mul",
+           Prescale::kBias2, {1, 1, 1, 1, 0}),
       Make("split",
            "cnd split on a flag texel: 1-x (low n) or 4(1-x) exact (high n), then mad_x4_sat, "
            "mul, mul_x2, mul_x4",
