@@ -1,9 +1,10 @@
-// `ps1x pow fit|table|maxn|texture|shader`: the seed's technique as a toolkit (issue 5,
-// docs/technique.md): the minimax fit, its tables, the largest exponent a modifier chain reaches,
+// `ps1x pow fit|table|search|maxn|texture|shader`: the article's technique as a toolkit
+// (docs/technique.md): the minimax fit, its tables, the largest exponent a modifier chain reaches,
 // per-texel A' textures, quantization-aware constants and generated ps.1.x shaders.
 // Exit 0 ok, 2 bad input (one line on stderr); every output file is written atomically.
 #include <fmt/format.h>
 
+#include <array>
 #include <cmath>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -12,9 +13,11 @@
 #include "common/atomic_file.h"
 #include "image/image_io.h"
 #include "power/chain.h"
+#include "power/design.h"
 #include "power/fit.h"
 #include "power/quantize.h"
 #include "power/shader_gen.h"
+#include "power/table.h"
 #include "power/translate.h"
 #include "profile/profile.h"
 
@@ -132,6 +135,148 @@ void RegisterFit(CLI::App* pow, CliState& state) {
   });
 }
 
+// One design's row: name, m, alpha instructions, texture stages of its Phong shader, worst error.
+json DesignJson(const DesignResult& r, const Profile& p) {
+  double at = 0, worst = -1;
+  for (const auto& e : r.entries)
+    if (e.error > worst) worst = e.error, at = e.n;
+  return {{"design", r.design.name},
+          {"summary", r.design.summary},
+          {"m", r.design.m()},
+          {"chain", ChainText(r.design.chain)},
+          {"prescale", PrescaleName(r.design.prescale)},
+          {"split", r.design.low_prescale.has_value()},
+          {"alpha_ops", r.design.AlphaOps()},
+          {"phong_ps11_fits", r.design.AlphaOps() <= 6},
+          {"texture_stages", 3},
+          {"c", r.design.texel_c ? -1.0 : static_cast<double>(r.c) / p.grid_denominator},
+          {"c_candidates", r.c_candidates},
+          {"worst_error", r.worst},
+          {"worst_at_n", at},
+          {"texels", [&] {
+             json t = json::array();
+             for (const auto& e : r.entries)
+               t.push_back({{"n", e.n},
+                            {"a_texel", e.a_texel},
+                            {"flag", e.flag},
+                            {"c_texel", e.c_texel},
+                            {"error", e.error}});
+             return t;
+           }()}};
+}
+
+void PrintDesignRows(const json& rows) {
+  fmt::print("{:<34} {:>3} {:>9} {:>8} {:>10} {:>9} {:>6}\n", "design", "m", "alpha ops", "c",
+             "worst err", "at n", "fits");
+  for (const auto& r : rows)
+    fmt::print("{:<34} {:>3} {:>9} {:>8} {:>10.6f} {:>9g} {:>6}\n", r["design"].get<std::string>(),
+               r["m"].get<int>(), r["alpha_ops"].get<int>(),
+               r["c"].get<double>() < 0 ? std::string("texel")
+                                        : fmt::format("{:.6f}", r["c"].get<double>()),
+               r["worst_error"].get<double>(), r["worst_at_n"].get<double>(),
+               r["phong_ps11_fits"].get<bool>() ? "yes" : "no");
+}
+
+json TableRowJson(const TableRow& r, const TableRequest& req) {
+  json row = FitJson(r.fit);
+  if (!r.quantized) return row;
+  row["profile"] = req.profile->name;
+  if (r.above_max_n) {
+    row["quantized"] = nullptr;  // A' > 1: not encodable with this chain
+    return row;
+  }
+  row["float_fit_error"] = r.float_fit_error;
+  if (req.per_pixel) {
+    row["fit_texel"] = r.fit_texel;
+    row["c"] = r.c;
+  } else {
+    row["a_prime"] = r.a_prime;
+    row["b_prime"] = r.b_prime;
+  }
+  if (!req.optimize) return row;
+  row["optimized_error"] = r.optimized_error;
+  if (req.per_pixel) {
+    row["optimized_texel"] = r.optimized_texel;
+    row["optimized_c"] = r.optimized_c;
+  } else {
+    row["optimized_a_prime"] = r.optimized_a_prime;
+    row["optimized_b_prime"] = r.optimized_b_prime;
+  }
+  return row;
+}
+
+std::string Cell(const TableRow& r, bool optimized) {
+  if (!r.quantized) return "-";
+  return fmt::format("{:.6f}", optimized ? r.optimized_error : r.float_fit_error);
+}
+
+// `pow table` output: JSON, CSV or the text table, then the per-pixel worst case and designs.
+void PrintTable(const PowerTable& t, const TableRequest& req, bool as_json, bool as_csv) {
+  const bool prof = req.profile.has_value();
+  json designs = json::array();
+  for (const auto& d : t.designs) designs.push_back(DesignJson(d, *req.profile));
+  if (as_json) {
+    json rows = json::array(), worst = json::array();
+    for (const auto& r : t.rows) rows.push_back(TableRowJson(r, req));
+    for (const auto& w : t.worst) {
+      json j = {{"m", w.m},         {"n_min", w.n_min},
+                {"n_max", w.n_max}, {"profile", req.profile->name},
+                {"c", w.c},         {"worst_float_fit_error", w.worst_fit}};
+      if (req.optimize) {
+        j["optimized_c"] = w.optimized_c;
+        j["worst_optimized_error"] = w.worst_optimized;
+      }
+      worst.push_back(j);
+    }
+    json out = {{"rows", rows}};
+    if (!worst.empty()) out["worst_case"] = worst;
+    if (!designs.empty()) out["designs"] = designs;
+    fmt::print("{}\n", out.dump(2));
+    return;
+  }
+  if (as_csv) {
+    fmt::print("m,n,a,b,k,max_error{}\n", prof ? ",float_fit_error,optimized_error" : "");
+    for (const auto& r : t.rows) {
+      fmt::print("{},{},{:.9g},{:.9g},{:.9g},{:.9g}", r.fit.m, r.fit.n, r.fit.a, r.fit.b, r.fit.k,
+                 r.fit.max_error);
+      if (prof)
+        fmt::print(",{},{}", r.above_max_n ? "-" : Cell(r, false),
+                   r.above_max_n || !req.optimize ? "-" : Cell(r, true));
+      fmt::print("\n");
+    }
+    return;
+  }
+  fmt::print("{:>3} {:>9} {:>11} {:>11} {:>9} {:>10}", "m", "n", "A", "B", "k", "max error");
+  if (prof)
+    fmt::print("  {:>12} {:>12}", fmt::format("{} fit", req.profile->name),
+               req.optimize ? "optimized" : "");
+  fmt::print("\n");
+  for (const auto& r : t.rows) {
+    fmt::print("{:>3} {:>9g} {:>11.6f} {:>11.6f} {:>9.6f} {:>10.6f}", r.fit.m, r.fit.n, r.fit.a,
+               r.fit.b, r.fit.k, r.fit.max_error);
+    if (prof) {
+      if (r.above_max_n)
+        fmt::print("  {:>12} {:>12}", "n > MaxN", "");
+      else
+        fmt::print("  {:>12} {:>12}", Cell(r, false), req.optimize ? Cell(r, true) : "");
+    }
+    fmt::print("\n");
+  }
+  for (const auto& w : t.worst)
+    fmt::print("worst over n in [{:g}, {:g}], m = {}: float-fit c = {:.6f}: {:.6f}{}\n", w.n_min,
+               w.n_max, w.m, w.c, w.worst_fit,
+               req.optimize
+                   ? fmt::format("; optimized c = {:.6f}: {:.6f}", w.optimized_c, w.worst_optimized)
+                   : "");
+  if (!designs.empty()) {
+    fmt::print(
+        "\ndesigns (exhaustive search on {}, integer n of the list; alpha ops after N.H, "
+        "ps.1.1 Phong fits 6):\n",
+        req.profile->name);
+    PrintDesignRows(designs);
+  }
+}
+
 void RegisterTable(CLI::App* pow, CliState& state) {
   auto* cmd = pow->add_subcommand("table",
                                   "A, B, k and max error per n and m (Table 1 kind); "
@@ -151,162 +296,151 @@ void RegisterTable(CLI::App* pow, CliState& state) {
   cmd->add_flag("--optimize", *optimize, "With --profile: search quantization-aware constants too");
   cmd->add_flag("--per-pixel", *per_pixel,
                 "With --profile: per-pixel form (8-bit A' texel, shared c optimized over all n "
-                "of the list for each m); adds a worst-case row");
+                "of the list for each m); adds a worst-case row and the designs of `pow search`");
   auto* fmt_json = cmd->add_flag("--json", *as_json, "Print JSON");
   cmd->add_flag("--csv", *as_csv, "Print CSV")->excludes(fmt_json);
   cmd->callback([=, &state] {
     std::string why;
+    TableRequest req;
     auto m_list = ParseIntList(*ms, &why);
-    if (!m_list) {
+    auto n_list = m_list ? ParseNumberList(*ns, &why) : std::nullopt;
+    if (!m_list || !n_list) {
       state.exit_code = UsageError(why);
       return;
     }
-    auto n_list = ParseNumberList(*ns, &why);
-    if (!n_list) {
-      state.exit_code = UsageError(why);
-      return;
-    }
-    std::optional<Profile> prof;
+    req.ms = *m_list;
+    req.ns = *n_list;
+    req.optimize = *optimize;
+    req.per_pixel = *per_pixel;
+    Diagnostics d;
     if (!profile->empty()) {
-      Diagnostics d;
-      prof = ResolveProfile(*profile, &d);
-      if (!prof) {
+      req.profile = ResolveProfile(*profile, &d);
+      if (!req.profile) {
         state.exit_code = DiagError(d, "unknown profile");
         return;
       }
-    } else if (*optimize || *per_pixel) {
-      state.exit_code = UsageError("--optimize and --per-pixel need --profile P");
+    }
+    auto table = BuildPowerTable(req, &d);
+    if (!table) {
+      state.exit_code = DiagError(d, "table failed");
       return;
     }
+    PrintTable(*table, req, *as_json, *as_csv);
+  });
+}
+
+// "none,bias2,inv4" -> prescales; nullopt with a reason naming `flag`.
+std::optional<std::vector<Prescale>> ParsePrescales(const std::string& text, const char* flag,
+                                                    std::string* why) {
+  std::vector<Prescale> out;
+  for (size_t start = 0; start <= text.size();) {
+    size_t comma = text.find(',', start);
+    std::string item = text.substr(start, comma == std::string::npos ? comma : comma - start);
+    auto p = ParsePrescale(item);
+    if (!p) {
+      *why =
+          fmt::format("expected {} none, bias2 or inv4 (comma-separated), found '{}'", flag, item);
+      return std::nullopt;
+    }
+    out.push_back(*p);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return out;
+}
+
+void RegisterSearch(CLI::App* pow, CliState& state) {
+  auto* cmd = pow->add_subcommand(
+      "search",
+      "Exhaustive search of per-pixel exponent designs: every modifier schedule of each prescale "
+      "(and cnd split), every shared c, every A' texel per n, on the exact chain");
+  auto profile = std::make_shared<std::string>("nv2x");
+  auto ns = std::make_shared<std::string>("8:116");
+  auto ms = std::make_shared<std::string>("8,16");
+  auto prescales = std::make_shared<std::string>("none,bias2,inv4");
+  auto split = std::make_shared<bool>(false);
+  auto texel_c = std::make_shared<bool>(false);
+  auto max_shift = std::make_shared<int>(2);
+  auto top = std::make_shared<int>(10);
+  auto as_json = std::make_shared<bool>(false);
+  cmd->add_option("--profile", *profile, "Hardware profile (default nv2x)");
+  cmd->add_option("--n", *ns, "Integer exponents, list or range (default 8:116)");
+  cmd->add_option("--m", *ms, "List of m, powers of two (default 8,16)");
+  cmd->add_option("--prescale", *prescales, "Prescales: none, bias2, inv4 (default all)");
+  auto split_low = std::make_shared<std::string>("none");
+  cmd->add_flag("--split", *split,
+                "cnd split: a flag texel picks the --split-low prescale (low n) or --prescale "
+                "(high n)");
+  cmd->add_option("--split-low", *split_low,
+                  "With --split: prescales of the low regime (default none, i.e. 1-x)");
+  cmd->add_flag("--texel-c", *texel_c, "c from a second texel channel instead of a def");
+  cmd->add_option("--max-shift", *max_shift, "Largest shift per instruction: 2 = _x4 (default)");
+  cmd->add_option("--top", *top, "Rows to print, best first (default 10)");
+  cmd->add_flag("--json", *as_json, "Print JSON");
+  cmd->callback([=, &state] {
+    std::string why;
+    auto n_list = ParseNumberList(*ns, &why);
+    auto m_list = n_list ? ParseIntList(*ms, &why) : std::nullopt;
+    if (!n_list || !m_list) {
+      state.exit_code = UsageError(why);
+      return;
+    }
+    auto pres = ParsePrescales(*prescales, "--prescale", &why);
+    auto split_lows = pres ? ParsePrescales(*split_low, "--split-low", &why) : std::nullopt;
+    if (!pres || !split_lows) {
+      state.exit_code = UsageError(why);
+      return;
+    }
+    if (*max_shift < 0 || *max_shift > 3 || *top < 1) {
+      state.exit_code = UsageError(fmt::format(
+          "expected --max-shift in [0, 3] and --top >= 1, found {} and {}", *max_shift, *top));
+      return;
+    }
+    Diagnostics d;
+    auto prof = ResolveProfile(*profile, &d);
+    if (!prof) {
+      state.exit_code = DiagError(d, "unknown profile");
+      return;
+    }
+    double n_max = 0;
+    for (double n : *n_list) n_max = std::max(n_max, n);
+    std::vector<Design> designs = EnumerateDesigns(*m_list, *pres, *texel_c, *max_shift, n_max);
+    if (*split) {
+      std::vector<Design> splits;
+      for (Prescale low : *split_lows)
+        for (Design design : designs) {
+          if (design.prescale == low) continue;
+          design.low_prescale = low;
+          design.name = fmt::format("split-{}-{}", PrescaleName(low), design.name);
+          splits.push_back(design);
+        }
+      designs = splits;
+    }
+    std::vector<DesignResult> results;
+    DesignSearchOptions o;
+    for (const auto& design : designs) {
+      auto r = SearchDesign(design, *n_list, *prof, &d, o);
+      if (!r) {
+        state.exit_code = DiagError(d, "design search failed");
+        return;
+      }
+      if (!r->entries.empty()) results.push_back(*r);
+    }
+    std::stable_sort(
+        results.begin(), results.end(),
+        [](const DesignResult& a, const DesignResult& b) { return a.worst < b.worst; });
     json rows = json::array();
-    json worst_rows = json::array();
-    for (int m : *m_list) {
-      std::optional<ModifierChain> chain;
-      std::optional<MaxNResult> maxn;
-      if (prof) {
-        if (!ChainLevels(m)) {
-          state.exit_code = UsageError(
-              fmt::format("expected m a power of two in [1, 64] with --profile, found {}", m));
-          return;
-        }
-        chain = UniformChain(m, 2);
-        maxn = MaxN(*chain, nullptr);
-      }
-      std::vector<double> pp_ns;
-      for (double n : *n_list) {
-        if (n < m) continue;  // m bounds the smallest usable n
-        FitOutcome f = Fit(n, m);
-        if (!f.fit) {
-          state.exit_code = DiagError(f.diagnostics, "fit failed");
-          return;
-        }
-        json row = FitJson(*f.fit);
-        if (prof) {
-          row["profile"] = prof->name;
-          if (n > maxn->max_n) {
-            row["quantized"] = nullptr;  // A' > 1: not encodable with this chain
-          } else if (*per_pixel) {
-            pp_ns.push_back(n);
-          } else {
-            Diagnostics d;
-            auto q =
-                OptimizeUniform(*f.fit, *chain, *prof, &d, *optimize ? kDefaultConstantWindow : 0);
-            if (!q) {
-              state.exit_code = DiagError(d, "quantized evaluation failed");
-              return;
-            }
-            row["float_fit_error"] = q->float_fit.error;
-            row["a_prime"] = q->float_fit.a_prime;
-            row["b_prime"] = q->float_fit.b_prime;
-            if (*optimize) {
-              row["optimized_error"] = q->optimized.error;
-              row["optimized_a_prime"] = q->optimized.a_prime;
-              row["optimized_b_prime"] = q->optimized.b_prime;
-            }
-          }
-        }
-        rows.push_back(row);
-      }
-      if (prof && *per_pixel && !pp_ns.empty()) {
-        Diagnostics d;
-        auto q = *optimize ? OptimizePerPixel(pp_ns, *chain, *prof, &d)
-                           : OptimizePerPixel(pp_ns, *chain, *prof, &d, 0, 0);
-        if (!q) {
-          state.exit_code = DiagError(d, "per-pixel evaluation failed");
-          return;
-        }
-        for (const auto& e : q->entries)
-          for (auto& row : rows)
-            if (row["m"] == m && row["n"] == e.n) {
-              row["float_fit_error"] = e.fit_error;
-              row["fit_texel"] = e.fit_texel;
-              row["c"] = q->c_fit;
-              if (*optimize) {
-                row["optimized_error"] = e.best_error;
-                row["optimized_texel"] = e.best_texel;
-                row["optimized_c"] = q->c_best;
-              }
-            }
-        json w = {{"m", m},
-                  {"n_min", pp_ns.front()},
-                  {"n_max", pp_ns.back()},
-                  {"profile", prof->name},
-                  {"c", q->c_fit},
-                  {"worst_float_fit_error", q->worst_fit}};
-        if (*optimize) {
-          w["optimized_c"] = q->c_best;
-          w["worst_optimized_error"] = q->worst_best;
-        }
-        worst_rows.push_back(w);
-      }
-    }
-    auto num = [](const json& j, const char* key) {
-      return j.contains(key) && j[key].is_number() ? fmt::format("{:.6f}", j[key].get<double>())
-                                                   : std::string("-");
-    };
+    for (size_t i = 0; i < results.size() && static_cast<int>(i) < *top; ++i)
+      rows.push_back(DesignJson(results[i], *prof));
     if (*as_json) {
-      json out = {{"rows", rows}};
-      if (!worst_rows.empty()) out["worst_case"] = worst_rows;
-      fmt::print("{}\n", out.dump(2));
+      fmt::print(
+          "{}\n",
+          json{{"profile", prof->name}, {"searched", designs.size()}, {"rows", rows}}.dump(2));
       return;
     }
-    if (*as_csv) {
-      fmt::print("m,n,a,b,k,max_error{}\n", prof ? ",float_fit_error,optimized_error" : "");
-      for (const auto& r : rows) {
-        fmt::print("{},{},{:.9g},{:.9g},{:.9g},{:.9g}", r["m"].get<int>(), r["n"].get<double>(),
-                   r["a"].get<double>(), r["b"].get<double>(), r["k"].get<double>(),
-                   r["max_error"].get<double>());
-        if (prof) fmt::print(",{},{}", num(r, "float_fit_error"), num(r, "optimized_error"));
-        fmt::print("\n");
-      }
-      return;
-    }
-    fmt::print("{:>3} {:>9} {:>11} {:>11} {:>9} {:>10}", "m", "n", "A", "B", "k", "max error");
-    if (prof)
-      fmt::print("  {:>12} {:>12}", fmt::format("{} fit", prof->name),
-                 *optimize ? "optimized" : "");
-    fmt::print("\n");
-    for (const auto& r : rows) {
-      fmt::print("{:>3} {:>9g} {:>11.6f} {:>11.6f} {:>9.6f} {:>10.6f}", r["m"].get<int>(),
-                 r["n"].get<double>(), r["a"].get<double>(), r["b"].get<double>(),
-                 r["k"].get<double>(), r["max_error"].get<double>());
-      if (prof) {
-        if (r.contains("quantized") && r["quantized"].is_null())
-          fmt::print("  {:>12} {:>12}", "n > MaxN", "");
-        else
-          fmt::print("  {:>12} {:>12}", num(r, "float_fit_error"),
-                     *optimize ? num(r, "optimized_error") : "");
-      }
-      fmt::print("\n");
-    }
-    for (const auto& w : worst_rows)
-      fmt::print("worst over n in [{:g}, {:g}], m = {}: float-fit c = {:.6f}: {:.6f}{}\n",
-                 w["n_min"].get<double>(), w["n_max"].get<double>(), w["m"].get<int>(),
-                 w["c"].get<double>(), w["worst_float_fit_error"].get<double>(),
-                 *optimize
-                     ? fmt::format("; optimized c = {:.6f}: {:.6f}", w["optimized_c"].get<double>(),
-                                   w["worst_optimized_error"].get<double>())
-                     : "");
+    fmt::print("{} designs searched on {} over n in [{:g}, {:g}]; best {}:\n", designs.size(),
+               prof->name, n_list->front(), n_list->back(), rows.size());
+    PrintDesignRows(rows);
   });
 }
 
@@ -380,10 +514,71 @@ void RegisterMaxN(CLI::App* pow, CliState& state) {
   });
 }
 
+// The flat normal (0, 0, 1) as an 8-bit normal map stores it.
+constexpr std::array<float, 3> kFlatNormal = {128.0f / 255, 128.0f / 255, 1.0f};
+
+// rgb from `rgb` (or `flat`) and the alpha codes, as an 8-bit RGBA image.
+FloatImage RgbaImage(int width, int height, const std::optional<FloatImage>& rgb,
+                     const std::vector<uint8_t>& alpha, const std::array<float, 3>& flat) {
+  FloatImage img;
+  img.width = width;
+  img.height = height;
+  img.channels = 4;
+  img.pixels.resize(static_cast<size_t>(width) * height * 4);
+  for (size_t i = 0; i < alpha.size(); ++i) {
+    for (int c = 0; c < 3; ++c)
+      img.pixels[4 * i + c] = rgb ? rgb->pixels[i * rgb->channels + c] : flat[c];
+    img.pixels[4 * i + 3] = alpha[i] / 255.0f;  // exact: WriteImage rounds v*255 to nearest
+  }
+  return img;
+}
+
+// `pow texture --design`: the design's A' (and flag) texels; exit code.
+int WriteDesignTexture(const ExponentMap& map, const std::optional<FloatImage>& rgb,
+                       const std::string& name, const std::string& profile_name,
+                       const std::string& out, const std::string& flag_out, bool as_json) {
+  const Design* design = FindDesign(name);
+  if (!design || design->texel_c)
+    return UsageError(fmt::format(
+        "expected --design article, article-opt, pre2, split or best, found '{}'", name));
+  if (design->low_prescale && flag_out.empty())
+    return UsageError(fmt::format("expected --flag-output FILE for the split design '{}'", name));
+  Diagnostics d;
+  auto prof = ResolveProfile(profile_name, &d);
+  if (!prof) return DiagError(d, "unknown profile");
+  auto t = TranslateForDesign(map.n, map.width, map.height, *design, 8, 116, *prof, &d);
+  if (!t) return DiagError(d, "design search failed");
+  if (t->out_of_range > 0)
+    return UsageError(fmt::format(
+        "[T031] {} texel(s) have n outside [8, 116] or not finite and cannot be encoded for "
+        "design {} (first at ({},{})); nothing written",
+        t->out_of_range, design->name, t->first_out_of_range.first, t->first_out_of_range.second));
+  std::string why = WriteImage(out, RgbaImage(map.width, map.height, rgb, t->alpha, kFlatNormal),
+                               PixelType::kUint8);
+  if (why.empty() && !t->flag.empty())
+    why = WriteImage(flag_out, RgbaImage(map.width, map.height, std::nullopt, t->flag, {1, 1, 1}),
+                     PixelType::kUint8);
+  if (!why.empty()) return UsageError(why);
+  if (as_json) {
+    fmt::print("{}\n", json{{"output", out},
+                            {"design", design->name},
+                            {"profile", prof->name},
+                            {"c", static_cast<double>(t->c) / prof->grid_denominator},
+                            {"flag_output", t->flag.empty() ? json(nullptr) : json(flag_out)},
+                            {"distinct_n", t->distinct_n}}
+                           .dump(2));
+    return 0;
+  }
+  fmt::print("wrote {}{} ({}x{}): design {} on {}, {} distinct n; the shader's c = {}/{}\n", out,
+             t->flag.empty() ? "" : " and " + flag_out, map.width, map.height, design->name,
+             prof->name, t->distinct_n, t->c, prof->grid_denominator);
+  return 0;
+}
+
 void RegisterTexture(CLI::App* pow, CliState& state) {
   auto* cmd = pow->add_subcommand("texture",
                                   "Translate a per-texel exponent map into A' in an "
-                                  "8-bit alpha channel (the seed's TranslateTexture)");
+                                  "8-bit alpha channel (the article's TranslateTexture)");
   auto n_map = std::make_shared<std::string>();
   auto n_const = std::make_shared<double>(0);
   auto m = std::make_shared<int>(8);
@@ -399,8 +594,18 @@ void RegisterTexture(CLI::App* pow, CliState& state) {
                                   "(n = offset + scale * value)");
   auto* n_opt = cmd->add_option("--n", *n_const, "One exponent for every texel");
   map_opt->excludes(n_opt);
-  cmd->add_option("--m", *m, "Power m (a power of two)")->required();
+  auto* m_opt = cmd->add_option("--m", *m, "Power m (a power of two); required without --design");
   cmd->add_option("--chain", *chain_text, "Shifts, e.g. x4 (default) or x2,x4,x4,x4");
+  auto design = std::make_shared<std::string>();
+  auto profile = std::make_shared<std::string>("nv2x");
+  auto flag_out = std::make_shared<std::string>();
+  cmd->add_option("--design", *design,
+                  "A design of `ps1x pow table --per-pixel` (best = split): A' texels from its "
+                  "exhaustive search for n in [8, 116]");
+  cmd->add_option("--profile", *profile, "With --design: the hardware profile (default nv2x)");
+  cmd->add_option("--flag-output", *flag_out,
+                  "With a split design: the diffuse map for stage 1, rgb white and the regime "
+                  "flag in alpha (.png)");
   cmd->add_option("--size", *size, "WxH of the output with --n (default 1x1)");
   cmd->add_option("--n-scale", *scale, "n = offset + scale * value for --n-map (default 1)");
   cmd->add_option("--n-offset", *offset, "see --n-scale (default 0)");
@@ -412,7 +617,12 @@ void RegisterTexture(CLI::App* pow, CliState& state) {
       state.exit_code = UsageError("expected --n-map IMG or --n N");
       return;
     }
+    if (m_opt->count() == 0 && design->empty()) {
+      state.exit_code = UsageError("expected --m M (or --design NAME)");
+      return;
+    }
     Diagnostics d;
+    if (!design->empty()) *m = 8;  // unused by a design; keeps the chain check below quiet
     auto chain = ChainFor(*chain_text, *m, &d);
     if (!chain || chain->shifts.empty()) {
       state.exit_code =
@@ -456,6 +666,11 @@ void RegisterTexture(CLI::App* pow, CliState& state) {
         return;
       }
     }
+    if (!design->empty()) {
+      state.exit_code =
+          WriteDesignTexture(map, rgb_img, *design, *profile, *out, *flag_out, *as_json);
+      return;
+    }
     auto r = TranslateTexture(map, *chain, &d);
     if (!r) {
       state.exit_code = DiagError(d, "translate failed");
@@ -471,18 +686,8 @@ void RegisterTexture(CLI::App* pow, CliState& state) {
           r->out_of_range, *m, r->max_n, where));
       return;
     }
-    FloatImage img;
-    img.width = r->width;
-    img.height = r->height;
-    img.channels = 4;
-    img.pixels.resize(static_cast<size_t>(img.width) * img.height * 4);
-    const float flat[3] = {128.0f / 255, 128.0f / 255, 1.0f};
-    for (size_t i = 0; i < r->alpha.size(); ++i) {
-      for (int c = 0; c < 3; ++c)
-        img.pixels[4 * i + c] = rgb_img ? rgb_img->pixels[i * rgb_img->channels + c] : flat[c];
-      img.pixels[4 * i + 3] = r->alpha[i] / 255.0f;  // exact: WriteImage rounds v*255 to nearest
-    }
-    std::string why = WriteImage(*out, img, PixelType::kUint8);
+    std::string why = WriteImage(
+        *out, RgbaImage(r->width, r->height, rgb_img, r->alpha, kFlatNormal), PixelType::kUint8);
     if (!why.empty()) {
       state.exit_code = UsageError(why);
       return;
@@ -523,12 +728,16 @@ void RegisterShader(CLI::App* pow, CliState& state) {
   auto version = std::make_shared<std::string>();
   auto n_range = std::make_shared<std::string>();
   auto threshold = std::make_shared<double>(0.5);
+  auto design = std::make_shared<std::string>();
   auto out = std::make_shared<std::string>();
   auto as_json = std::make_shared<bool>(false);
   auto* n_opt = cmd->add_option("--n", *n, "Exponent for the whole shader");
+  cmd->add_option("--design", *design,
+                  "Per-pixel: a design from `ps1x pow table --per-pixel` (article, article-opt, "
+                  "pre2, split; best = split), constants by exhaustive search");
   auto* pp = cmd->add_flag("--per-pixel", *per_pixel, "A' per pixel from a texture alpha");
   n_opt->excludes(pp);
-  cmd->add_option("--m", *m, "Power m (1, 2, 4, 8, 16)")->required();
+  auto* m_opt = cmd->add_option("--m", *m, "Power m (1, 2, 4, 8, 16); required without --design");
   cmd->add_option("--profile", *profile, "Hardware profile (default nv2x)");
   cmd->add_flag("--optimize", *optimize, "Quantization-aware constants for the profile");
   cmd->add_option("--use", *use, "plain | phong | step | spot (default plain)");
@@ -545,6 +754,10 @@ void RegisterShader(CLI::App* pow, CliState& state) {
       state.exit_code = UsageError("expected --n N or --per-pixel");
       return;
     }
+    if (m_opt->count() == 0 && design->empty()) {
+      state.exit_code = UsageError("expected --m M (or --design NAME)");
+      return;
+    }
     Diagnostics d;
     ShaderOptions o;
     auto u = ParseShaderUse(*use);
@@ -557,6 +770,7 @@ void RegisterShader(CLI::App* pow, CliState& state) {
     if (!*per_pixel) o.n = *n;
     o.m = *m;
     o.optimize = *optimize;
+    o.design = *design;
     o.threshold = *threshold;
     auto prof = ResolveProfile(*profile, &d);
     if (!prof) {
@@ -611,6 +825,7 @@ void RegisterShader(CLI::App* pow, CliState& state) {
                 {"float_fit_quantized_error", g->float_fit_quantized_error},
                 {"quantized_error", g->quantized_error},
                 {"optimized", o.optimize}};
+      if (!o.design.empty()) j["design"] = g->design;
       if (o.n) {
         j["n"] = *o.n;
         j["a_prime"] = g->a_prime;
@@ -633,12 +848,14 @@ void RegisterShader(CLI::App* pow, CliState& state) {
 }  // namespace
 
 void RegisterPowCommand(CLI::App& app, CliState& state) {
-  auto* pow = app.add_subcommand("pow",
-                                 "The seed's non-integer power function: fit, tables, max n, "
-                                 "translate texture, shader generator");
+  auto* pow = app.add_subcommand(
+      "pow",
+      "The non-integer power function of Beaudoin & Guardado (ShaderX 2002): fit, "
+      "tables, design search, max n, translate texture, shader generator");
   pow->require_subcommand(1);
   RegisterFit(pow, state);
   RegisterTable(pow, state);
+  RegisterSearch(pow, state);
   RegisterMaxN(pow, state);
   RegisterTexture(pow, state);
   RegisterShader(pow, state);
