@@ -24,6 +24,16 @@ size_t PhaseBoundary(const Program& p) {
   return p.instructions.size();
 }
 
+bool WritesRegister(const Instruction& ins) {
+  return ins.dst && Info(ins.op).effect == OpEffect::kRegister;
+}
+
+uint8_t WrittenMask(const Instruction& ins, int version) {
+  if (!WritesRegister(ins)) return 0;
+  return version >= 14 || Info(ins.op).kind == OpKind::kArith ? ins.dst->mask
+                                                              : static_cast<uint8_t>(kMaskAll);
+}
+
 bool SameIr(const Program& a, const Program& b) {
   if (!(a.version == b.version) || a.instructions.size() != b.instructions.size()) return false;
   for (size_t i = 0; i < a.instructions.size(); ++i)

@@ -6,8 +6,8 @@ namespace ps1x {
 
 namespace {
 constexpr OpcodeInfo kTable[] = {
-#define PS1X_OPCODE_ROW(e, name, kind, nsrc, dst, vmin, vmax) \
-  {Opcode::e, name, OpKind::kind, nsrc, dst, vmin, vmax},
+#define PS1X_OPCODE_ROW(e, name, kind, nsrc, dst, vmin, vmax, effect) \
+  {Opcode::e, name, OpKind::kind, nsrc, dst, vmin, vmax, OpEffect::effect},
     PS1X_OPCODES(PS1X_OPCODE_ROW)
 #undef PS1X_OPCODE_ROW
 };

@@ -105,6 +105,13 @@ struct Program {
 // none (ps1x-reference.md 2.5).
 size_t PhaseBoundary(const Program& p);
 
+// Whether the instruction writes its destination register (what a stage image shows): the
+// opcode table's effect column, for an instruction that has a destination.
+bool WritesRegister(const Instruction& ins);
+// The channels it writes: its mask for arithmetic and ps.1.4; all four for ps.1.1-1.3 texture
+// instructions, which have no write masks (docs/hardware.md 5.1). 0 when it writes none.
+uint8_t WrittenMask(const Instruction& ins, int version);
+
 // IR equality ignoring locations and source text (for round-trip tests).
 bool SameIr(const Program& a, const Program& b);
 

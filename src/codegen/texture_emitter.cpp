@@ -62,10 +62,6 @@ int StageOf(const Instruction& ins) {
   return std::clamp(ins.dst ? ins.dst->reg.index : 0, 0, 5);
 }
 
-bool IsDepthOp(Opcode op) {
-  return op == Opcode::kTexdepth || op == Opcode::kTexm3x2depth;
-}
-
 // The pad rows before a final matrix row, in program order (the validator checks the sequence).
 std::vector<int> PadsOf(const Program& program, int index, int count) {
   std::vector<int> pads;
@@ -99,28 +95,285 @@ std::string DotTc(int k, const std::string& s) {
   return fmt::format("{0}.x * {1}.x + {0}.y * {1}.y + {0}.z * {1}.z", tc, s);
 }
 
+// ExecutionPlan::TexCoordinate in GLSL: the first count-1 coordinates divided by the last.
+std::string ProjectedCoordinate(const std::string& tc, int count) {
+  const char* names = "xyzw";
+  std::string divided, ones;
+  for (int c = 0; c < 3; ++c) {
+    const bool d = c < count - 1;
+    divided +=
+        fmt::format("{}{}", c ? ", " : "", d ? fmt::format("{}.{} / q", tc, names[c]) : "0.0");
+    ones += fmt::format("{}{}", c ? ", " : "", d ? "1.0" : "0.0");
+  }
+  return fmt::format("q == 0.0 ? vec3({}) : vec3({})", ones, divided);
+}
+
+// Emits one texture instruction (a TexRow opcode): the statements of the reference's
+// Interpreter::RunTexture on the glsl/ helpers.
+class TextureEmitter {
+ public:
+  TextureEmitter(GlslWriter* w, const Program& program, int index, const Profile& profile,
+                 const SamplerKeys* keys)
+      : m_w(w),
+        m_program(program),
+        m_index(index),
+        m_ins(program.instructions[static_cast<size_t>(index)]),
+        m_row(*FindRow(m_ins.op)),
+        m_version(program.version.Number()),
+        m_quantized(!profile.IsFloat()),
+        m_m(StageOf(m_ins)),
+        m_tc(TexcoordName(m_m)),
+        m_out(RegisterName(m_ins.dst->reg) + "_out"),
+        m_mask(MaskLiteral(WrittenMask(m_ins, m_version))),
+        m_key(keys ? (*keys)[static_cast<size_t>(m_m)] : SamplerKey{}),
+        m_mode(keys ? fmt::format("vec4({}.0, {}.0, {}.0, 0.0)", m_key.wrap ? 1 : 0,
+                                  m_key.linear ? 1 : 0, m_key.type)
+                    : ImageUniform(m_m, "mode")) {}
+
+  void Emit() {
+    m_w->Comment(m_ins.text);
+    m_w->Open("");
+    if (m_row.source && !m_ins.srcs.empty())
+      m_w->Line("PS_PRECISE vec4 s = {};", SourceReal(m_ins.srcs[0]));
+    EmitPads();
+    const Opcode op = m_ins.op;
+    if (m_row.pads > 0 || op == Opcode::kTexm3x2pad || op == Opcode::kTexm3x3pad)
+      EmitMatrix();
+    else if (op == Opcode::kTexld || op == Opcode::kTexcrd || op == Opcode::kTexdepth)
+      EmitPs14();
+    else
+      EmitAddressing();
+    m_w->Close();
+  }
+
+ private:
+  // The pads' float dot products, recomputed from their own TC and source (the reference keeps
+  // them in the pixel's addressing state; the pads' registers hold only quantized copies).
+  void EmitPads() {
+    const std::vector<int> pads = PadsOf(m_program, m_index, m_row.pads);
+    for (size_t p = 0; p < pads.size(); ++p) {
+      const Instruction& pad = m_program.instructions[static_cast<size_t>(pads[p])];
+      m_w->Comment(fmt::format("row {} again: {}", p, pad.text));
+      m_w->Line("PS_PRECISE vec4 s_pad{} = {};", p, SourceReal(pad.srcs[0]));
+      m_w->Line("PS_PRECISE float dot{} = {};", p, DotTc(StageOf(pad), fmt::format("s_pad{}", p)));
+    }
+  }
+  void Sample(const std::string& coord) {
+    m_w->Line(
+        "PS_PRECISE vec4 v = vec4(ps_texel_to_register(ps_sample({}, {}, {}, {}), greaterThan({}, "
+        "vec4(0.5))));",
+        ImageSampler(m_m), ImageUniform(m_m, "size"), m_mode, coord, ImageUniform(m_m, "signed"));
+  }
+  void Write(const std::string& value) {
+    m_w->Line("{} = ps_write_mask({}, {}, {});", m_out, m_out, value, m_mask);
+  }
+  void Store(const std::string& real) {
+    m_w->Line("{} = ps_write_mask({}, ps_store_real({}, {}, flags), {});", m_out, m_out, real,
+              m_mask, m_mask);
+  }
+  static std::string RealOf(const Register& r) {
+    return fmt::format("ps_real({})", RegisterName(r));
+  }
+
+  // ps.1.1-1.3 addressing that is not a matrix row, and texkill.
+  void EmitAddressing() {
+    switch (m_ins.op) {
+      case Opcode::kTex: {
+        const int projected = m_key.projected;
+        if (projected == 0) {
+          Sample(m_tc + ".xyz");
+        } else {  // D3DTTFF_PROJECTED (ps.1.1-1.3)
+          m_w->Line("PS_PRECISE float q = {}.{};", m_tc, "xyzw"[projected - 1]);
+          m_w->Line("PS_PRECISE vec3 coord = {};", ProjectedCoordinate(m_tc, projected));
+          Sample("coord");
+        }
+        Write("v");
+        break;
+      }
+      case Opcode::kTexcoord: Store(fmt::format("vec4(ps_clamp01({}.xyz), 1.0)", m_tc)); break;
+      case Opcode::kTexkill: {
+        // Any of xyz < 0 discards; the 4th is ignored (5.1, 11.6). 1.4 may test r(m) itself.
+        const bool reg = m_version >= 14 && m_ins.dst->reg.file == RegFile::kTemp;
+        m_w->Line("PS_PRECISE vec4 tested = {};", reg ? RealOf(m_ins.dst->reg) : m_tc);
+        m_w->Line("if (any(lessThan(tested.xyz, vec3(0.0)))) state.x = 1.0;");
+        break;
+      }
+      case Opcode::kTexbem:
+      case Opcode::kTexbeml: {
+        const std::string b = BumpEnvUniform(m_m);
+        m_w->Line("PS_PRECISE float u = {0}.x + {1}.x * s.x + {1}.z * s.y;", m_tc, b);
+        m_w->Line("PS_PRECISE float v_ = {0}.y + {1}.y * s.x + {1}.w * s.y;", m_tc, b);
+        Sample(fmt::format("vec3(u, v_, {}.z)", m_tc));
+        if (m_ins.op == Opcode::kTexbeml) {
+          const std::string l = LuminanceUniform(m_m);
+          m_w->Line("PS_PRECISE float l = ps_clamp01(s.z * {0}.x + {0}.y);", l);
+          m_w->Line("v = vec4(ps_luminance({}(v), l));", m_quantized ? "ivec4" : "vec4");
+        }
+        Write("v");
+        break;
+      }
+      case Opcode::kTexreg2ar:
+        Sample("vec3(s.w, s.x, 0.0)");
+        Write("v");
+        break;
+      case Opcode::kTexreg2gb:
+        Sample("vec3(s.y, s.z, 0.0)");
+        Write("v");
+        break;
+      case Opcode::kTexreg2rgb:
+        Sample("s.xyz");
+        Write("v");
+        break;
+      case Opcode::kTexdp3:
+        m_w->Line("PS_PRECISE float d = {};", DotTc(m_m, "s"));
+        Store("vec4(d)");
+        break;
+      case Opcode::kTexdp3tex:
+        m_w->Line("PS_PRECISE float d = {};", DotTc(m_m, "s"));
+        Sample("vec3(d, 0.0, 0.0)");
+        Write("v");
+        break;
+      default: break;
+    }
+  }
+
+  // The rows of texm3x2* / texm3x3*.
+  void EmitMatrix() {
+    switch (m_ins.op) {
+      case Opcode::kTexm3x2pad:
+      case Opcode::kTexm3x3pad:
+        // t(m) shows the dot product stored like texdp3; it is never read back, so its clipping
+        // is not counted (docs/arithmetic.md).
+        m_w->Line("PS_PRECISE float d = {};", DotTc(m_m, "s"));
+        m_w->Line("ivec4 ignored = ivec4(0);");
+        m_w->Line("{} = ps_write_mask({}, ps_store_real(vec4(d), {}, ignored), {});", m_out, m_out,
+                  m_mask, m_mask);
+        break;
+      case Opcode::kTexm3x2tex:
+        m_w->Line("PS_PRECISE float d = {};", DotTc(m_m, "s"));
+        Sample("vec3(dot0, d, 0.0)");
+        Write("v");
+        break;
+      case Opcode::kTexm3x2depth:
+        // depth = (w == 0) ? 1 : u' / w, clamped to [0, 1] (Wine, ps1x-reference.md 11.3).
+        m_w->Line("PS_PRECISE float d = {};", DotTc(m_m, "s"));
+        m_w->Line("PS_PRECISE float depth = d == 0.0 ? 1.0 : dot0 / d;");
+        m_w->Line("state.yz = vec2(ps_clamp01(depth), 1.0);");
+        break;
+      case Opcode::kTexm3x3tex:
+        m_w->Line("PS_PRECISE float d = {};", DotTc(m_m, "s"));
+        Sample("vec3(dot0, dot1, d)");
+        Write("v");
+        break;
+      case Opcode::kTexm3x3:
+        m_w->Line("PS_PRECISE float d = {};", DotTc(m_m, "s"));
+        Store("vec4(dot0, dot1, d, 1.0)");
+        break;
+      case Opcode::kTexm3x3spec:
+      case Opcode::kTexm3x3vspec: {
+        // R = 2 (N.E) / (N.N) N - E in float in this order (NVTS, 9.3); N = 0 gives R = -E.
+        m_w->Line("PS_PRECISE float d = {};", DotTc(m_m, "s"));
+        m_w->Line("PS_PRECISE vec3 n = vec3(dot0, dot1, d);");
+        if (m_ins.op == Opcode::kTexm3x3spec)
+          m_w->Line("PS_PRECISE vec3 e = {}.xyz;",
+                    m_ins.srcs.size() > 1 ? RealOf(m_ins.srcs[1].reg) : "vec4(0.0)");
+        else
+          m_w->Line("PS_PRECISE vec3 e = vec3({}.w, {}.w, {}.w);",
+                    TexcoordName(std::max(m_m - 2, 0)), TexcoordName(std::max(m_m - 1, 0)), m_tc);
+        m_w->Line("PS_PRECISE float ne = n.x * e.x + n.y * e.y + n.z * e.z;");
+        m_w->Line("PS_PRECISE float nn = n.x * n.x + n.y * n.y + n.z * n.z;");
+        m_w->Line("PS_PRECISE float scale = nn == 0.0 ? 0.0 : 2.0 * ne / nn;");
+        m_w->Line(
+            "PS_PRECISE vec3 r = vec3(scale * n.x - e.x, scale * n.y - e.y, scale * n.z - e.z);");
+        Sample("r");
+        Write("v");
+        break;
+      }
+      default: break;
+    }
+  }
+
+  // ps.1.4 texld / texcrd / texdepth (texkill, shared with ps.1.1-1.3, is in EmitAddressing).
+  void EmitPs14() {
+    switch (m_ins.op) {
+      case Opcode::kTexld:
+      case Opcode::kTexcrd: {
+        // ps.1.4 (5.2): t(n) is TC(n) (.xyz or .xyw); r(n) is read as reals; _dz/_dw divide by
+        // the 3rd/4th coordinate giving (x/d, y/d, 1/d), a zero divisor 1.0 for each.
+        const Source* src = m_ins.srcs.empty() ? nullptr : &m_ins.srcs[0];
+        if (!src) {
+          m_w->Line("PS_PRECISE vec4 c = vec4(0.0);");
+        } else if (src->reg.file == RegFile::kTexture) {
+          const std::string t = TexcoordName(std::clamp(src->reg.index, 0, 5));
+          if (src->swizzle == TexSwizzle::kXyw)
+            m_w->Line("PS_PRECISE vec4 c = vec4({0}.x, {0}.y, {0}.w, {0}.w);", t);
+          else
+            m_w->Line("PS_PRECISE vec4 c = {};", t);
+        } else {
+          m_w->Line("PS_PRECISE vec4 c = {};", RealOf(src->reg));
+        }
+        const uint8_t mods = src ? src->mods : 0;
+        m_w->Line("PS_PRECISE vec3 coord = c.xyz;");
+        if (mods & (kModDz | kModDw)) {
+          m_w->Line("PS_PRECISE float dd = c.{};", (mods & kModDz) ? "z" : "w");
+          m_w->Line("coord = dd == 0.0 ? vec3(1.0) : vec3(c.x / dd, c.y / dd, 1.0 / dd);");
+        }
+        if (m_ins.op == Opcode::kTexld) {
+          Sample("coord");
+          Write("v");
+        } else {  // texcrd: no [0,1] clamp (11.4); the 4th channel is undefined: 0
+          Store("vec4(coord, 0.0)");
+        }
+        break;
+      }
+      case Opcode::kTexdepth:
+        // depth = r5.r / r5.g, 1.0 when r5.g == 0 (5.2); r5.g capped at 1, the result clamped
+        // to [0, 1] (11.3).
+        m_w->Line("PS_PRECISE vec4 rv = {};", RealOf(m_ins.dst->reg));
+        m_w->Line("PS_PRECISE float den = min(rv.y, 1.0);");
+        m_w->Line("PS_PRECISE float depth = den == 0.0 ? 1.0 : rv.x / den;");
+        m_w->Line("state.yz = vec2(ps_clamp01(depth), 1.0);");
+        break;
+      default: break;
+    }
+  }
+
+  GlslWriter* m_w;
+  const Program& m_program;
+  int m_index;
+  const Instruction& m_ins;
+  const TexRow& m_row;
+  int m_version;
+  bool m_quantized;
+  int m_m;
+  std::string m_tc, m_out, m_mask;
+  SamplerKey m_key;
+  std::string m_mode;
+};
+
 }  // namespace
+
+int SamplerType(TextureType type) {
+  switch (type) {
+    case TextureType::k2D: return 0;
+    case TextureType::kCube: return 1;
+    case TextureType::kVolume: return 2;
+  }
+  return 0;
+}
+
+SamplerKey KeyOf(const StageInputs& stage) {
+  SamplerKey k;
+  k.projected = stage.projected;
+  if (!stage.sampleable) return k;  // opaque black: 1x1, nearest
+  k.wrap = stage.wrap;
+  k.linear = stage.linear;
+  k.type = SamplerType(stage.type);
+  return k;
+}
 
 bool IsTextureOpcode(Opcode op) {
   return FindRow(op) != nullptr;
-}
-
-bool WritesRegister(const Instruction& ins) {
-  if (!ins.dst) return false;
-  switch (Info(ins.op).kind) {
-    case OpKind::kArith: return true;
-    case OpKind::kTexture: return ins.op != Opcode::kTexkill && !IsDepthOp(ins.op);
-    case OpKind::kDef:
-    case OpKind::kPhase:
-    case OpKind::kNop: return false;
-  }
-  return false;
-}
-
-uint8_t WrittenMask(const Instruction& ins, int version) {
-  if (!ins.dst) return 0;
-  return version >= 14 || Info(ins.op).kind == OpKind::kArith ? ins.dst->mask
-                                                              : static_cast<uint8_t>(kMaskAll);
 }
 
 void CollectInstructionIo(const Program& program, int index, InstructionIo* io) {
@@ -162,201 +415,14 @@ void CollectInstructionIo(const Program& program, int index, InstructionIo* io) 
       add_register(r);
   }
   for (int pad : PadsOf(program, index, row->pads)) CollectInstructionIo(program, pad, io);
-  if (ins.op == Opcode::kTexkill || IsDepthOp(ins.op)) io->state = true;
+  if (IsKillOp(ins.op) || IsDepthOp(ins.op)) io->state = true;
 }
 
 void EmitTextureInstruction(GlslWriter* w, const Program& program, int index,
                             const Profile& profile, const SamplerKeys* keys) {
   const Instruction& ins = program.instructions[static_cast<size_t>(index)];
-  const TexRow* row = FindRow(ins.op);
-  if (!row || !ins.dst) return;
-  const int version = program.version.Number();
-  const bool quantized = !profile.IsFloat();
-  const int m = StageOf(ins);
-  const std::string tc = TexcoordName(m);
-  const std::string out = RegisterName(ins.dst->reg) + "_out";
-  const std::string mask = MaskLiteral(WrittenMask(ins, version));
-  w->Comment(ins.text);
-  w->Open("");
-  if (row->source && !ins.srcs.empty()) w->Line("PS_PRECISE vec4 s = {};", SourceReal(ins.srcs[0]));
-  // The pads' float dot products, recomputed from their own TC and source (the reference keeps
-  // them in the pixel's addressing state; the pads' registers hold only quantized copies).
-  const std::vector<int> pads = PadsOf(program, index, row->pads);
-  for (size_t p = 0; p < pads.size(); ++p) {
-    const Instruction& pad = program.instructions[static_cast<size_t>(pads[p])];
-    w->Comment(fmt::format("row {} again: {}", p, pad.text));
-    w->Line("PS_PRECISE vec4 s_pad{} = {};", p, SourceReal(pad.srcs[0]));
-    w->Line("PS_PRECISE float dot{} = {};", p, DotTc(StageOf(pad), fmt::format("s_pad{}", p)));
-  }
-  std::string mode = ImageUniform(m, "mode");
-  if (keys) {
-    const SamplerKey& k = (*keys)[static_cast<size_t>(m)];
-    mode = fmt::format("vec4({}.0, {}.0, {}.0, 0.0)", k.wrap ? 1 : 0, k.linear ? 1 : 0, k.type);
-  }
-  auto sample = [&](const std::string& coord) {
-    w->Line(
-        "PS_PRECISE vec4 v = vec4(ps_texel_to_register(ps_sample({}, {}, {}, {}), greaterThan({}, "
-        "vec4(0.5))));",
-        ImageSampler(m), ImageUniform(m, "size"), mode, coord, ImageUniform(m, "signed"));
-  };
-  auto write = [&](const std::string& value) {
-    w->Line("{} = ps_write_mask({}, {}, {});", out, out, value, mask);
-  };
-  auto store = [&](const std::string& real) {
-    w->Line("{} = ps_write_mask({}, ps_store_real({}, {}, flags), {});", out, out, real, mask,
-            mask);
-  };
-  auto real_of = [&](const Register& r) { return fmt::format("ps_real({})", RegisterName(r)); };
-  switch (ins.op) {
-    case Opcode::kTex:
-      sample(tc + ".xyz");
-      write("v");
-      break;
-    case Opcode::kTexcoord: store(fmt::format("vec4(ps_clamp01({}.xyz), 1.0)", tc)); break;
-    case Opcode::kTexkill: {
-      // Any of xyz < 0 discards; the 4th is ignored (5.1, 11.6). 1.4 may test r(m) itself.
-      const bool reg = version >= 14 && ins.dst->reg.file == RegFile::kTemp;
-      w->Line("PS_PRECISE vec4 tested = {};", reg ? real_of(ins.dst->reg) : tc);
-      w->Line("if (any(lessThan(tested.xyz, vec3(0.0)))) state.x = 1.0;");
-      break;
-    }
-    case Opcode::kTexbem:
-    case Opcode::kTexbeml: {
-      const std::string b = BumpEnvUniform(m);
-      w->Line("PS_PRECISE float u = {0}.x + {1}.x * s.x + {1}.z * s.y;", tc, b);
-      w->Line("PS_PRECISE float v_ = {0}.y + {1}.y * s.x + {1}.w * s.y;", tc, b);
-      sample(fmt::format("vec3(u, v_, {}.z)", tc));
-      if (ins.op == Opcode::kTexbeml) {
-        const std::string l = LuminanceUniform(m);
-        w->Line("PS_PRECISE float l = ps_clamp01(s.z * {0}.x + {0}.y);", l);
-        w->Line("v = vec4(ps_luminance({}(v), l));", quantized ? "ivec4" : "vec4");
-      }
-      write("v");
-      break;
-    }
-    case Opcode::kTexreg2ar:
-      sample("vec3(s.w, s.x, 0.0)");
-      write("v");
-      break;
-    case Opcode::kTexreg2gb:
-      sample("vec3(s.y, s.z, 0.0)");
-      write("v");
-      break;
-    case Opcode::kTexreg2rgb:
-      sample("s.xyz");
-      write("v");
-      break;
-    case Opcode::kTexm3x2pad:
-    case Opcode::kTexm3x3pad:
-      // t(m) shows the dot product stored like texdp3; it is never read back, so its clipping
-      // is not counted (docs/arithmetic.md).
-      w->Line("PS_PRECISE float d = {};", DotTc(m, "s"));
-      w->Line("ivec4 ignored = ivec4(0);");
-      w->Line("{} = ps_write_mask({}, ps_store_real(vec4(d), {}, ignored), {});", out, out, mask,
-              mask);
-      break;
-    case Opcode::kTexm3x2tex:
-      w->Line("PS_PRECISE float d = {};", DotTc(m, "s"));
-      sample("vec3(dot0, d, 0.0)");
-      write("v");
-      break;
-    case Opcode::kTexm3x2depth:
-      // depth = (w == 0) ? 1 : u' / w, clamped to [0, 1] (Wine, ps1x-reference.md 11.3).
-      w->Line("PS_PRECISE float d = {};", DotTc(m, "s"));
-      w->Line("PS_PRECISE float depth = d == 0.0 ? 1.0 : dot0 / d;");
-      w->Line("state.yz = vec2(ps_clamp01(depth), 1.0);");
-      break;
-    case Opcode::kTexm3x3tex:
-      w->Line("PS_PRECISE float d = {};", DotTc(m, "s"));
-      sample("vec3(dot0, dot1, d)");
-      write("v");
-      break;
-    case Opcode::kTexm3x3:
-      w->Line("PS_PRECISE float d = {};", DotTc(m, "s"));
-      store("vec4(dot0, dot1, d, 1.0)");
-      break;
-    case Opcode::kTexm3x3spec:
-    case Opcode::kTexm3x3vspec: {
-      // R = 2 (N.E) / (N.N) N - E in float in this order (NVTS, 9.3); N = 0 gives R = -E.
-      w->Line("PS_PRECISE float d = {};", DotTc(m, "s"));
-      w->Line("PS_PRECISE vec3 n = vec3(dot0, dot1, d);");
-      if (ins.op == Opcode::kTexm3x3spec)
-        w->Line("PS_PRECISE vec3 e = {}.xyz;",
-                ins.srcs.size() > 1 ? real_of(ins.srcs[1].reg) : "vec4(0.0)");
-      else
-        w->Line("PS_PRECISE vec3 e = vec3({}.w, {}.w, {}.w);", TexcoordName(std::max(m - 2, 0)),
-                TexcoordName(std::max(m - 1, 0)), tc);
-      w->Line("PS_PRECISE float ne = n.x * e.x + n.y * e.y + n.z * e.z;");
-      w->Line("PS_PRECISE float nn = n.x * n.x + n.y * n.y + n.z * n.z;");
-      w->Line("PS_PRECISE float scale = nn == 0.0 ? 0.0 : 2.0 * ne / nn;");
-      w->Line("PS_PRECISE vec3 r = vec3(scale * n.x - e.x, scale * n.y - e.y, scale * n.z - e.z);");
-      sample("r");
-      write("v");
-      break;
-    }
-    case Opcode::kTexdp3:
-      w->Line("PS_PRECISE float d = {};", DotTc(m, "s"));
-      store("vec4(d)");
-      break;
-    case Opcode::kTexdp3tex:
-      w->Line("PS_PRECISE float d = {};", DotTc(m, "s"));
-      sample("vec3(d, 0.0, 0.0)");
-      write("v");
-      break;
-    case Opcode::kTexld:
-    case Opcode::kTexcrd: {
-      // ps.1.4 (5.2): t(n) is TC(n) (.xyz or .xyw); r(n) is read as reals; _dz/_dw divide by
-      // the 3rd/4th coordinate giving (x/d, y/d, 1/d), a zero divisor 1.0 for each.
-      const Source* src = ins.srcs.empty() ? nullptr : &ins.srcs[0];
-      if (!src) {
-        w->Line("PS_PRECISE vec4 c = vec4(0.0);");
-      } else if (src->reg.file == RegFile::kTexture) {
-        const std::string t = TexcoordName(std::clamp(src->reg.index, 0, 5));
-        if (src->swizzle == TexSwizzle::kXyw)
-          w->Line("PS_PRECISE vec4 c = vec4({0}.x, {0}.y, {0}.w, {0}.w);", t);
-        else
-          w->Line("PS_PRECISE vec4 c = {};", t);
-      } else {
-        w->Line("PS_PRECISE vec4 c = {};", real_of(src->reg));
-      }
-      const uint8_t mods = src ? src->mods : 0;
-      w->Line("PS_PRECISE vec3 coord = c.xyz;");
-      if (mods & (kModDz | kModDw)) {
-        w->Line("PS_PRECISE float dd = c.{};", (mods & kModDz) ? "z" : "w");
-        w->Line("coord = dd == 0.0 ? vec3(1.0) : vec3(c.x / dd, c.y / dd, 1.0 / dd);");
-      }
-      if (ins.op == Opcode::kTexld) {
-        sample("coord");
-        write("v");
-      } else {  // texcrd: no [0,1] clamp (11.4); the 4th channel is undefined: 0
-        store("vec4(coord, 0.0)");
-      }
-      break;
-    }
-    case Opcode::kTexdepth:
-      // depth = r5.r / r5.g, 1.0 when r5.g == 0 (5.2); r5.g capped at 1, the result clamped
-      // to [0, 1] (11.3).
-      w->Line("PS_PRECISE vec4 rv = {};", real_of(ins.dst->reg));
-      w->Line("PS_PRECISE float den = min(rv.y, 1.0);");
-      w->Line("PS_PRECISE float depth = den == 0.0 ? 1.0 : rv.x / den;");
-      w->Line("state.yz = vec2(ps_clamp01(depth), 1.0);");
-      break;
-    case Opcode::kAdd:
-    case Opcode::kSub:
-    case Opcode::kMul:
-    case Opcode::kMad:
-    case Opcode::kLrp:
-    case Opcode::kMov:
-    case Opcode::kCnd:
-    case Opcode::kCmp:
-    case Opcode::kDp3:
-    case Opcode::kDp4:
-    case Opcode::kBem:
-    case Opcode::kNop:
-    case Opcode::kDef:
-    case Opcode::kPhase: break;
-  }
-  w->Close();
+  if (!FindRow(ins.op) || !ins.dst) return;
+  TextureEmitter(w, program, index, profile, keys).Emit();
 }
 
 }  // namespace ps1x::codegen

@@ -11,6 +11,7 @@
 #include "asm/program.h"
 #include "codegen/glsl_writer.h"
 #include "profile/profile.h"
+#include "reference/execution_plan.h"
 
 namespace ps1x::codegen {
 
@@ -30,20 +31,22 @@ struct InstructionIo {
 // the compiler drops the paths this state does not take (bilinear, cube, volume: most of a
 // texture stage's code, and of its JIT time on llvmpipe). Part of the program's text, hence of
 // its cache key. Without keys the program reads ImageUniform(m, "mode").
+// `projected` (D3DTTFF_PROJECTED, reference/execution_plan.h StageInputs) is baked in the same
+// way: `tex` divides its coordinate in the text.
 struct SamplerKey {
   bool wrap = false;
   bool linear = false;
-  int type = 0;  // 0 = 2D, 1 = cube, 2 = volume (glsl/sampling.glsl ps_sample)
+  int type = 0;       // 0 = 2D, 1 = cube, 2 = volume (glsl/sampling.glsl ps_sample)
+  int projected = 0;  // 0, or the coordinate count whose last one divides the others
 };
 using SamplerKeys = std::array<SamplerKey, 6>;
 
-bool IsTextureOpcode(Opcode op);
+// ps_sample's texture type number.
+int SamplerType(TextureType type);
+// The key of one resolved stage.
+SamplerKey KeyOf(const StageInputs& stage);
 
-// Whether the instruction writes a register that a stage image shows (the reference's rule:
-// arithmetic and texture instructions with a destination, except texkill and the depth ops).
-bool WritesRegister(const Instruction& ins);
-// The channels it writes: the mask for arithmetic and ps.1.4; all for ps.1.1-1.3 texture ops.
-uint8_t WrittenMask(const Instruction& ins, int version);
+bool IsTextureOpcode(Opcode op);
 
 // Adds what instruction `index` reads to `io` (no duplicates).
 void CollectInstructionIo(const Program& program, int index, InstructionIo* io);

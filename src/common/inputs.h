@@ -54,6 +54,9 @@ struct StageBinding {
   Texture texture;
   Sampler sampler;
   BumpEnv bumpenv;
+  // D3DTSS_TEXTURETRANSFORMFLAGS = D3DTTFF_PROJECTED | D3DTTFF_COUNTn: 0 = not projected, n in
+  // 2..4 = `tex` divides the first n-1 coordinates by the n-th (ps.1.1-1.3; ps.1.4 ignores it).
+  int projected = 0;
 };
 
 // Per-pixel inputs, row-major from the top-left pixel (x right, y down).

@@ -30,94 +30,40 @@ int Key(const Register& r) {
   return static_cast<int>(r.file) * 16 + r.index;
 }
 
-// The inputs of one run, converted once on the CPU with the reference's functions
-// (docs/arithmetic.md "Inputs"; src/reference/interpreter.cpp LoadConstants and InitPixel).
+// The execution plan's values in the types GL takes (float uniforms); nothing is derived here
+// (reference/execution_plan.h states every input rule).
 struct CpuInputs {
+  const ExecutionPlan& plan;
   int width = 0, height = 0;
   std::array<glm::vec4, kMaxConstants> constants{};  // counts (reals under `float`)
   std::array<glm::vec4, kMaxTextureStages> bem{};    // bem matrices: counts, not clamped
   glm::vec4 background{};                            // r0 of uncovered / killed pixels
-  std::vector<uint8_t> covered;                      // 1 per covered pixel
+  const std::vector<uint8_t>& covered;               // 1 per covered pixel
 };
 
-CpuInputs ConvertInputs(const RunRequest& r) {
-  const Profile& p = *r.profile;
-  const ShaderInputs& in = *r.inputs;
-  CpuInputs out;
-  out.width = in.pixels.width;
-  out.height = in.pixels.height;
-  std::array<glm::vec4, kMaxConstants> values{};
-  // D3D8 turns each def into a constant set at bind time: the last def wins, an API set wins
-  // over it (ps1x-reference.md 2.1).
-  for (const Instruction& ins : r.program->instructions)
-    if (ins.op == Opcode::kDef && ins.dst && ins.dst->reg.index >= 0 &&
-        ins.dst->reg.index < kMaxConstants)
-      values[static_cast<size_t>(ins.dst->reg.index)] = {ins.def_values[0], ins.def_values[1],
-                                                         ins.def_values[2], ins.def_values[3]};
-  for (size_t i = 0; i < kMaxConstants; ++i) {
-    if (in.constant_set[i]) values[i] = in.constants[i];
-    for (int c = 0; c < 4; ++c)
-      out.constants[i][c] = static_cast<float>(ref::ConstantValue(values[i][c], p));
-  }
-  for (size_t s = 0; s < kMaxTextureStages; ++s) {
-    const BumpEnv& b = in.stages[s].bumpenv;
-    const std::array<float, 4> m{b.m00, b.m01, b.m10, b.m11};
-    for (int k = 0; k < 4; ++k)
-      out.bem[s][k] = p.IsFloat()
-                          ? m[static_cast<size_t>(k)]
-                          : static_cast<float>(ref::RealToCount(m[static_cast<size_t>(k)], p));
-  }
-  for (int c = 0; c < 4; ++c) {
-    const double b = in.pixels.background[c];
-    out.background[c] =
-        p.IsFloat() ? static_cast<float>(b) : static_cast<float>(ref::RealToCount(b, p));
-  }
-  const size_t n =
-      static_cast<size_t>(std::max(out.width, 0)) * static_cast<size_t>(std::max(out.height, 0));
-  out.covered.assign(n, 1);
-  if (!in.pixels.coverage.empty())
-    for (size_t i = 0; i < n; ++i)
-      out.covered[i] = i < in.pixels.coverage.size() && in.pixels.coverage[i] != 0;
+glm::vec4 ToVec4(const ref::Vec4d& v) {
+  return glm::vec4(static_cast<float>(v[0]), static_cast<float>(v[1]), static_cast<float>(v[2]),
+                   static_cast<float>(v[3]));
+}
+
+CpuInputs ConvertInputs(const ExecutionPlan& x) {
+  CpuInputs out{x, x.width, x.height, {}, {}, ToVec4(x.background), x.covered};
+  for (size_t i = 0; i < kMaxConstants; ++i) out.constants[i] = ToVec4(x.constants[i]);
+  for (size_t s = 0; s < kMaxTextureStages; ++s) out.bem[s] = ToVec4(x.stages[s].bem);
   return out;
 }
 
-// v# as counts; a missing colour is white (issue 3 run contract).
-void ColorPlane(const RunRequest& r, int index, std::vector<glm::vec4>* out) {
-  const PixelInputs& px = r.inputs->pixels;
-  const size_t n = static_cast<size_t>(px.width) * static_cast<size_t>(px.height);
-  const auto& plane = px.color[static_cast<size_t>(index)];
-  const ref::ColorTable value(*r.profile);
-  out->resize(n);
-  const size_t given = std::min(plane.size(), n);
+// v# as counts: the given plane converted, the rest the plan's missing colour.
+void ColorPlane(const ExecutionPlan& x, int index, std::vector<glm::vec4>* out) {
+  const auto& plane = x.inputs->pixels.color[static_cast<size_t>(index)];
+  const ref::ColorTable value(*x.profile);
+  out->resize(x.pixels);
+  const size_t given = std::min(plane.size(), x.pixels);
   if (given > 0) value.Convert(&plane[0].x, 4 * given, &(*out)[0].x);
-  const float white = static_cast<float>(value(1.0f));
-  std::fill(out->begin() + static_cast<std::ptrdiff_t>(given), out->end(), glm::vec4(white));
-}
-
-// TC(k) as floats; a missing set is (u, v, 0, 1) at the pixel centre, as the reference has it
-// (the same float operations, once per column and row).
-void TexcoordPlane(const std::vector<glm::vec4>& plane, int width, int height,
-                   std::vector<glm::vec4>* out) {
-  std::vector<float> us(static_cast<size_t>(width)), vs(static_cast<size_t>(height));
-  for (int x = 0; x < width; ++x)
-    us[static_cast<size_t>(x)] = (static_cast<float>(x) + 0.5f) / static_cast<float>(width);
-  for (int y = 0; y < height; ++y)
-    vs[static_cast<size_t>(y)] = (static_cast<float>(y) + 0.5f) / static_cast<float>(height);
-  out->resize(static_cast<size_t>(width) * static_cast<size_t>(height));
-  for (size_t y = 0, i = 0; y < vs.size(); ++y)
-    for (size_t x = 0; x < us.size(); ++x, ++i)
-      (*out)[i] = plane.size() > i ? plane[i] : glm::vec4(us[x], vs[y], 0, 1);
-}
-
-// The reference's test for a sampleable stage (sampling.cpp HasTexels, plus `bound`).
-bool HasTexels(const StageBinding& b) {
-  const Texture& t = b.texture;
-  const size_t faces = t.type == TextureType::kCube ? 6 : 1;
-  const size_t depth =
-      t.type == TextureType::kVolume ? static_cast<size_t>(std::max(t.depth, 0)) : 1;
-  return b.bound && t.width > 0 && t.height > 0 && depth > 0 &&
-         t.texels.size() >=
-             4 * faces * depth * static_cast<size_t>(t.width) * static_cast<size_t>(t.height);
+  const glm::vec4 missing = MissingColor();
+  glm::vec4 converted;
+  value.Convert(&missing.x, 4, &converted.x);
+  std::fill(out->begin() + static_cast<std::ptrdiff_t>(given), out->end(), converted);
 }
 
 // Adds the wall time of its scope to *ms.
@@ -191,7 +137,7 @@ class RunTextures {
       if (reg.file == RegFile::kColor) {
         {
           Stopwatch sw(&m_times->inputs_ms);
-          ColorPlane(m_r, reg.index, &m_s->plane);
+          ColorPlane(m_in.plan, reg.index, &m_s->plane);
         }
         Stopwatch sw(&m_times->upload_ms);
         t->Upload(m_s->plane);
@@ -223,7 +169,7 @@ class RunTextures {
       if (!t) return nullptr;
       {
         Stopwatch sw(&m_times->inputs_ms);
-        TexcoordPlane(given, m_w, m_h, &m_s->plane);
+        m_in.plan.TexcoordPlane(k, &m_s->plane);
       }
       Stopwatch sw(&m_times->upload_ms);
       t->Upload(m_s->plane);
@@ -235,18 +181,15 @@ class RunTextures {
     Image& im = m_images[m];
     if (!im.texture) {
       const StageBinding& b = m_r.inputs->stages[static_cast<size_t>(m)];
+      const StageInputs& st = m_in.plan.stages[static_cast<size_t>(m)];
       int w = 1, h = 1;
-      std::vector<glm::vec4> texels = gl::TexelStack(b.texture, b.bound, &w, &h, &im.size);
+      std::vector<glm::vec4> texels = gl::TexelStack(b.texture, st.sampleable, &w, &h, &im.size);
       Stopwatch sw(&m_times->upload_ms);
       im.texture = gl::FloatTexture::Create(*m_s->context, w, h, reason);
       if (!im.texture) return nullptr;
       im.texture->Upload(texels);
-      if (HasTexels(b)) {
-        const int type = b.texture.type == TextureType::kCube     ? 1
-                         : b.texture.type == TextureType::kVolume ? 2
-                                                                  : 0;
-        im.mode = glm::vec4(b.sampler.wrap == Wrap::kWrap ? 1 : 0,
-                            b.sampler.filter == Filter::kLinear ? 1 : 0, type, 0);
+      if (st.sampleable) {
+        im.mode = glm::vec4(st.wrap ? 1 : 0, st.linear ? 1 : 0, codegen::SamplerType(st.type), 0);
         const std::array<bool, 4> sg = gl::SignedChannels(b.texture.format);
         im.is_signed = glm::vec4(sg[0], sg[1], sg[2], sg[3]);
       }
@@ -294,15 +237,13 @@ class RunTextures {
       pass->uniforms.push_back({codegen::ImageUniform(m, "mode"), im->mode});
       pass->uniforms.push_back({codegen::ImageUniform(m, "signed"), im->is_signed});
     }
-    for (int m : io.bumpenv) {
-      const BumpEnv& b = m_r.inputs->stages[static_cast<size_t>(m)].bumpenv;
-      pass->uniforms.push_back({codegen::BumpEnvUniform(m), glm::vec4(b.m00, b.m01, b.m10, b.m11)});
-    }
-    for (int m : io.luminance) {
-      const BumpEnv& b = m_r.inputs->stages[static_cast<size_t>(m)].bumpenv;
+    for (int m : io.bumpenv)
       pass->uniforms.push_back(
-          {codegen::LuminanceUniform(m), glm::vec4(b.lscale, b.loffset, 0, 0)});
-    }
+          {codegen::BumpEnvUniform(m), m_in.plan.stages[static_cast<size_t>(m)].bumpenv});
+    for (int m : io.luminance)
+      pass->uniforms.push_back(
+          {codegen::LuminanceUniform(m),
+           glm::vec4(m_in.plan.stages[static_cast<size_t>(m)].luminance, 0, 0)});
     if (io.state_output >= 0) {
       gl::FloatTexture* t = State(reason);
       if (!t) return false;
@@ -371,21 +312,6 @@ void AddFlags(const std::vector<glm::vec4>& flags, const std::vector<uint8_t>& c
   }
 }
 
-bool HasOp(const Program& program, const Plan& plan, bool (*pred)(Opcode)) {
-  for (const Stage& st : plan.stages) {
-    if (!st.live) continue;
-    for (int i : st.instructions)
-      if (pred(program.instructions[static_cast<size_t>(i)].op)) return true;
-  }
-  return false;
-}
-bool IsKill(Opcode op) {
-  return op == Opcode::kTexkill;
-}
-bool IsDepth(Opcode op) {
-  return op == Opcode::kTexdepth || op == Opcode::kTexm3x2depth;
-}
-
 // r0, killed and depth from the final images: the background where uncovered or killed.
 void Finish(const CpuInputs& in, const std::vector<glm::vec4>& r0,
             const std::vector<glm::vec4>* state, bool has_kill, bool has_depth, RunResult* res) {
@@ -423,23 +349,10 @@ std::string GlEngines::RendererDescription() const {
   if (!m_state || !m_state->context) return {};
   return m_state->context->info().renderer + " " + m_state->context->info().version;
 }
-int GlEngines::ProgramsCompiled() const {
-  return m_state && m_state->cache ? m_state->cache->stats().compiles : 0;
-}
-int GlEngines::CacheHits() const {
-  return m_state && m_state->cache ? m_state->cache->stats().hits : 0;
-}
-size_t GlEngines::CachedPrograms() const {
-  return m_state && m_state->cache ? m_state->cache->size() : 0;
-}
 
-std::optional<RunOutput> GlEngines::Run(EngineKind engine, const RunRequest& request,
+std::optional<RunOutput> GlEngines::Run(EngineKind engine, const ExecutionPlan& x,
                                         std::string* reason) {
-  // Only the channels used, as the reference runs it (validate/plan.h LiveProgram).
-  const Program live = LiveProgram(*request.program, *request.plan);
-  RunRequest live_request = request;
-  live_request.program = &live;
-  const RunRequest& r = live_request;
+  const RunRequest r{&x.program, &x.plan, x.profile, x.inputs, x.requested};
   if (!m_state) {
     auto state = std::make_unique<State>();
     const gl::Backend backend =
@@ -473,16 +386,12 @@ std::optional<RunOutput> GlEngines::Run(EngineKind engine, const RunRequest& req
   RunOutput out;
   CheckPhaseAlpha(*r.program, &out.diagnostics);  // the reference's warnings, from the text
   GlTimes& times = out.gl_times;
-  CpuInputs in;
-  {
-    Stopwatch sw(&times.inputs_ms);
-    in = ConvertInputs(r);
-  }
+  const CpuInputs in = ConvertInputs(x);
   const Program& program = *r.program;
   const Plan& plan = *r.plan;
   const int version = program.version.Number();
-  const bool has_kill = HasOp(program, plan, IsKill);
-  const bool has_depth = HasOp(program, plan, IsDepth);
+  const bool has_kill = x.has_kill;
+  const bool has_depth = x.has_depth;
   const std::string vertex = gl::FullScreenVertexShader();
   RunResult& res = out.result;
   res.width = in.width;
@@ -505,15 +414,7 @@ std::optional<RunOutput> GlEngines::Run(EngineKind engine, const RunRequest& req
   };
   // The sampler state of every stage, baked into the texture stages' text (texture_emitter.h).
   codegen::SamplerKeys keys{};
-  for (size_t m = 0; m < keys.size(); ++m) {
-    const StageBinding& b = r.inputs->stages[m];
-    if (!HasTexels(b)) continue;  // opaque black: 1x1, nearest
-    keys[m].wrap = b.sampler.wrap == Wrap::kWrap;
-    keys[m].linear = b.sampler.filter == Filter::kLinear;
-    keys[m].type = b.texture.type == TextureType::kCube     ? 1
-                   : b.texture.type == TextureType::kVolume ? 2
-                                                            : 0;
-  }
+  for (size_t m = 0; m < keys.size(); ++m) keys[m] = codegen::KeyOf(x.stages[m]);
 
   auto program_for = [&](const std::string& fragment,
                          const std::string& what) -> const gl::GlProgram* {
@@ -551,12 +452,10 @@ std::optional<RunOutput> GlEngines::Run(EngineKind engine, const RunRequest& req
     Finish(in, r0, &state, has_kill, has_depth, &res);
     for (auto& t : outputs) s.Give(std::move(t));
   } else {
-    const size_t boundary = PhaseBoundary(program);
     bool alpha_lost = false;
     for (const Stage& stage : plan.stages) {
       if (!stage.live) continue;
-      if (!alpha_lost && !stage.instructions.empty() &&
-          static_cast<size_t>(stage.instructions[0]) > boundary) {
+      if (!alpha_lost && x.AfterPhase(stage)) {
         // ps1x-reference.md 2.5: every r#.a is 0 after `phase`: one copy pass per r# held.
         alpha_lost = true;
         const gl::GlProgram* p = program_for(
@@ -605,8 +504,7 @@ std::optional<RunOutput> GlEngines::Run(EngineKind engine, const RunRequest& req
           uint8_t mask = 0;
           for (int index : stage.instructions) {
             const Instruction& ins = program.instructions[static_cast<size_t>(index)];
-            if (codegen::WritesRegister(ins) && ins.dst->reg == reg)
-              mask |= codegen::WrittenMask(ins, version);
+            if (WritesRegister(ins) && ins.dst->reg == reg) mask |= WrittenMask(ins, version);
           }
           RegisterImage im;
           im.reg = reg;
@@ -638,7 +536,7 @@ std::optional<RunOutput> GlEngines::Run(EngineKind engine, const RunRequest& req
       r0.assign(in.covered.size(), glm::vec4(0));
     if (run.HasState()) read_into(*run.State(reason), &s.state);
     Stopwatch sw(&times.counts_ms);
-    if (!alpha_lost && boundary < program.instructions.size())
+    if (!alpha_lost && x.has_phase)
       for (glm::vec4& v : r0) v.w = 0;
     Finish(in, r0, run.HasState() ? &s.state : nullptr, has_kill, has_depth, &res);
   }

@@ -25,14 +25,9 @@ class GlEngines {
 
   // The context is created on the first call (the session's backend); nullopt and a reason
   // naming what is missing when it cannot be.
-  std::optional<RunOutput> Run(EngineKind engine, const RunRequest& request, std::string* reason);
+  std::optional<RunOutput> Run(EngineKind engine, const ExecutionPlan& plan, std::string* reason);
   // GL_RENDERER and GL_VERSION; empty before the first run.
   std::string RendererDescription() const;
-  // Program cache counters over the session (cold = compiles, warm = hits); zero before the
-  // first run.
-  int ProgramsCompiled() const;
-  int CacheHits() const;
-  size_t CachedPrograms() const;
 
   struct State;
 

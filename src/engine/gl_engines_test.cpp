@@ -146,6 +146,10 @@ ShaderInputs MakeInputs(const Program& p, unsigned seed) {
   for (int s = 0; s < kMaxTextureStages; ++s)
     in.stages[static_cast<size_t>(s)] = MakeTexture(kinds[static_cast<size_t>(s)], s, &rng);
   in.stages[5].bound = false;  // an unbound stage samples opaque black
+  // D3DTTFF_PROJECTED on some stages (ps.1.1-1.3 `tex`), with every COUNT; q and z include 0.
+  for (int s = 0; s < kMaxTextureStages; ++s)
+    in.stages[static_cast<size_t>(s)].projected =
+        std::array<int, 4>{0, 4, 3, 2}[(seed + static_cast<unsigned>(s)) % 4];
   in.pixels.coverage.resize(n);
   for (size_t i = 0; i < n; ++i) in.pixels.coverage[i] = (i % 11) != 3;
   in.pixels.background = {0.25f, 0.5f, 0.75f, 1.0f};

@@ -23,9 +23,10 @@ std::string Session::RendererDescription() const {
 std::optional<RunOutput> Session::Run(EngineKind engine, const RunRequest& r, std::string* reason) {
   auto start = std::chrono::steady_clock::now();
   RunOutput out;
+  const ExecutionPlan plan = Resolve(*r.program, *r.plan, *r.profile, *r.inputs, r.options);
   switch (engine) {
     case EngineKind::kReference: {
-      ReferenceOutput ref = RunReference(*r.program, *r.plan, *r.profile, *r.inputs, r.options);
+      ReferenceOutput ref = RunReference(plan);
       out.result = std::move(ref.result);
       out.trace = std::move(ref.trace);
       out.diagnostics = std::move(ref.diagnostics);
@@ -33,7 +34,7 @@ std::optional<RunOutput> Session::Run(EngineKind engine, const RunRequest& r, st
     }
     case EngineKind::kMultipass:
     case EngineKind::kFused: {
-      std::optional<RunOutput> gl = m_impl->gl.Run(engine, r, reason);
+      std::optional<RunOutput> gl = m_impl->gl.Run(engine, plan, reason);
       if (!gl) return std::nullopt;
       out = std::move(*gl);
       break;

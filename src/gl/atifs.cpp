@@ -629,18 +629,10 @@ std::string CallText(const AtiCall& c) {
 
 }  // namespace
 
-std::array<glm::vec4, kMaxConstants> EffectiveConstants(const Program& program,
-                                                        const ShaderInputs& inputs) {
-  std::array<glm::vec4, kMaxConstants> c{};
-  for (const auto& ins : program.instructions)
-    if (ins.op == Opcode::kDef && ins.dst && ins.dst->reg.index >= 0 &&
-        ins.dst->reg.index < kMaxConstants)
-      c[static_cast<size_t>(ins.dst->reg.index)] = {ins.def_values[0], ins.def_values[1],
-                                                    ins.def_values[2], ins.def_values[3]};
-  for (size_t i = 0; i < c.size(); ++i) {
-    if (inputs.constant_set[i]) c[i] = inputs.constants[i];
-    for (int k = 0; k < 4; ++k) c[i][k] = std::clamp(c[i][k], -1.0f, 1.0f);
-  }
+std::array<glm::vec4, kMaxConstants> EffectiveConstants(const ExecutionPlan& plan) {
+  std::array<glm::vec4, kMaxConstants> c = plan.constant_reals;
+  for (glm::vec4& v : c)
+    for (int k = 0; k < 4; ++k) v[k] = std::clamp(v[k], -1.0f, 1.0f);
   return c;
 }
 
@@ -714,11 +706,12 @@ AtifsRenderer::~AtifsRenderer() {
   if (m_fbo) m_gl->DeleteFramebuffers(1, &m_fbo);
 }
 
-bool AtifsRenderer::Render(const AtifsProgram* program, const ShaderInputs& inputs,
+bool AtifsRenderer::Render(const AtifsProgram* program, const ExecutionPlan& plan,
                            std::vector<glm::vec4>* r0, std::string* reason, AtiTexels texels) {
   const GladGLContext& gl = *m_gl;
+  const ShaderInputs& inputs = *plan.inputs;
   const PixelInputs& px = inputs.pixels;
-  const int w = px.width, h = px.height;
+  const int w = plan.width, h = plan.height;
   while (gl.GetError() != GL_NO_ERROR) {
   }
   // The target: RGBA32F, written unclamped (the context turns colour clamping off, design.md
@@ -772,7 +765,7 @@ bool AtifsRenderer::Render(const AtifsProgram* program, const ShaderInputs& inpu
     for (int unit : program->samplers) {
       const StageBinding& b = inputs.stages[static_cast<size_t>(unit)];
       std::vector<uint8_t> black = {0, 0, 0, 255};  // an unbound stage samples (0,0,0,1) (2.4)
-      const bool bound = b.bound && !b.texture.texels.empty();
+      const bool bound = plan.stages[static_cast<size_t>(unit)].sampleable;
       if (bound && (b.texture.type != TextureType::k2D || b.texture.format != TexelFormat::kRgba8))
         return fail(fmt::format("stage {}: only 2D rgba8 textures are bound for ATI_fs", unit));
       GLuint tex = 0;
@@ -833,20 +826,16 @@ bool AtifsRenderer::Render(const AtifsProgram* program, const ShaderInputs& inpu
   for (int y = 0; y < h; ++y) {
     for (int x = 0; x < w; ++x) {
       const size_t idx = static_cast<size_t>(y) * static_cast<size_t>(w) + static_cast<size_t>(x);
-      if (!px.coverage.empty() && (idx >= px.coverage.size() || px.coverage[idx] == 0)) continue;
-      const float u = (static_cast<float>(x) + 0.5f) / static_cast<float>(w);
-      const float v = (static_cast<float>(y) + 0.5f) / static_cast<float>(h);
-      const glm::vec4 white(1, 1, 1, 1);
-      const glm::vec4 c0 = px.color[0].size() > idx ? px.color[0][idx] : white;
-      const glm::vec4 c1 = px.color[1].size() > idx ? px.color[1][idx] : white;
+      if (!plan.covered[idx]) continue;
+      const glm::vec4 c0 = plan.Color(0, idx);
+      const glm::vec4 c1 = plan.Color(1, idx);
       gl.Color4f(c0.x, c0.y, c0.z, c0.w);
       gl.SecondaryColor3f(c1.x, c1.y, c1.z);
       for (int s = 0; s < kMaxTextureStages; ++s) {
-        const auto& tcs = px.texcoord[static_cast<size_t>(s)];
-        const glm::vec4 tc = tcs.size() > idx ? tcs[idx] : glm::vec4(u, v, 0, 1);
+        const glm::vec4 tc = plan.Texcoord(s, x, y);
         gl.MultiTexCoord4f(GL_TEXTURE0 + static_cast<GLenum>(s), tc.x, tc.y, tc.z, tc.w);
       }
-      gl.Vertex2f(2.0f * u - 1.0f, 2.0f * v - 1.0f);
+      gl.Vertex2f(2.0f * PixelCentre(x, w) - 1.0f, 2.0f * PixelCentre(y, h) - 1.0f);
     }
   }
   gl.End();

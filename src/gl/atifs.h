@@ -21,6 +21,7 @@
 #include "asm/program.h"
 #include "common/inputs.h"
 #include "gl/context.h"
+#include "reference/execution_plan.h"
 
 namespace ps1x::gl {
 
@@ -109,10 +110,9 @@ struct AtifsTranslation {
   std::string unsupported;  // why the Program has no ATI_fs form (empty when program is set)
 };
 
-// The constant values a run uses: each def, overridden by an API-set constant (D3D8 order, 2.1),
-// clamped to [-1,1] as ps.1.x hardware does (2.1, 7).
-std::array<glm::vec4, kMaxConstants> EffectiveConstants(const Program& program,
-                                                        const ShaderInputs& inputs);
+// The constant values a run uses: the plan's merged constants (def, then API value), clamped to
+// [-1,1] as ps.1.x hardware does (2.1, 7).
+std::array<glm::vec4, kMaxConstants> EffectiveConstants(const ExecutionPlan& plan);
 
 // Expects a ps.1.4 Program the validator accepted.
 AtifsTranslation TranslateToAtifs(const Program& program,
@@ -143,13 +143,14 @@ class AtifsRenderer {
   AtifsRenderer(const AtifsRenderer&) = delete;
   AtifsRenderer& operator=(const AtifsRenderer&) = delete;
 
-  // Draws one point per covered pixel of inputs.pixels into an RGBA32F target and returns r0,
+  // Draws one point per covered pixel of the plan into an RGBA32F target and returns r0,
   // row-major from input row 0 (the reference's layout). Each point carries that pixel's inputs
-  // exactly (v0, v1 rgb, TC(0..5); missing ones default as in the reference: v# white,
-  // TC = (u, v, 0, 1)), so nothing is interpolated. program == nullptr draws with fixed-function
-  // fragment processing (the primary colour), the no-op a silently unbound ATI_fs would give.
-  bool Render(const AtifsProgram* program, const ShaderInputs& inputs, std::vector<glm::vec4>* r0,
-              std::string* reason, AtiTexels texels = AtiTexels::kRgba8);
+  // exactly as the plan gives them (v0, v1 rgb, the TC sets read, defaults included), so nothing
+  // is interpolated. program == nullptr draws with fixed-function fragment processing (the
+  // primary colour), the no-op a silently unbound ATI_fs would give.
+  [[nodiscard]] bool Render(const AtifsProgram* program, const ExecutionPlan& plan,
+                            std::vector<glm::vec4>* r0, std::string* reason,
+                            AtiTexels texels = AtiTexels::kRgba8);
 
  private:
   explicit AtifsRenderer(const GlContext& ctx) : m_gl(&ctx.gl()) {}

@@ -141,16 +141,17 @@ struct PeerRun {
 PeerRun RunPeer(AtifsRenderer& renderer, const Parsed& p, const ShaderInputs& in,
                 const AtifsOptions& options = {}, AtiTexels texels = AtiTexels::kExactFloat) {
   PeerRun run;
-  AtifsTranslation t = TranslateToAtifs(p.program, EffectiveConstants(p.program, in), options);
+  ReferenceOptions ro;
+  ro.keep_stage_images = false;
+  const ExecutionPlan x = Resolve(p.program, p.plan, Float(), in, ro);
+  AtifsTranslation t = TranslateToAtifs(p.program, EffectiveConstants(x), options);
   if (!t.program) {
     run.why = "untranslatable: " + t.unsupported;
     return run;
   }
   run.program = *t.program;
-  if (!renderer.Render(&run.program, in, &run.cmp.atifs, &run.why, texels)) return run;
-  ReferenceOptions ro;
-  ro.keep_stage_images = false;
-  ReferenceOutput ref = RunReference(p.program, p.plan, Float(), in, ro);
+  if (!renderer.Render(&run.program, x, &run.cmp.atifs, &run.why, texels)) return run;
+  ReferenceOutput ref = RunReference(x);
   run.cmp.reference = ref.result.r0.values;
   if (run.cmp.reference.size() != run.cmp.atifs.size()) {
     run.why = "size mismatch";
@@ -183,7 +184,10 @@ TEST_F(Atifs, EntryPoints_LoadedAndATrivialShaderReplacesFixedFunction) {
   in.pixels.color[0].assign(12, glm::vec4(1.0f, 0.0f, 0.0f, 1.0f));
   std::vector<glm::vec4> fixed, shaded;
   std::string why;
-  ASSERT_TRUE(s_renderer->Render(nullptr, in, &fixed, &why)) << why;
+  auto parsed = Front("ps.1.4\nmov r0, c0\n", "t.psh");
+  ASSERT_TRUE(parsed);
+  const ExecutionPlan x = Resolve(parsed->program, parsed->plan, Float(), in);
+  ASSERT_TRUE(s_renderer->Render(nullptr, x, &fixed, &why)) << why;
   AtifsProgram p;
   p.constants[0] = {0.25f, 0.5f, 0.75f, 0.125f};
   AtiCall color;
@@ -192,7 +196,7 @@ TEST_F(Atifs, EntryPoints_LoadedAndATrivialShaderReplacesFixedFunction) {
   AtiCall alpha = color;
   alpha.kind = AtiCallKind::kAlphaOp;
   p.calls = {color, alpha};
-  ASSERT_TRUE(s_renderer->Render(&p, in, &shaded, &why)) << why;
+  ASSERT_TRUE(s_renderer->Render(&p, x, &shaded, &why)) << why;
   for (size_t i = 0; i < 12; ++i) {
     EXPECT_EQ(fixed[i], glm::vec4(1.0f, 0.0f, 0.0f, 1.0f)) << i;
     EXPECT_EQ(shaded[i], glm::vec4(0.25f, 0.5f, 0.75f, 0.125f)) << i;
@@ -205,7 +209,8 @@ std::string Translated(const std::string& body, const AtifsOptions& options = {}
   auto p = Front("ps.1.4\n" + body, "t.psh");
   if (!p) return "invalid";
   ShaderInputs none;
-  AtifsTranslation t = TranslateToAtifs(p->program, EffectiveConstants(p->program, none), options);
+  AtifsTranslation t = TranslateToAtifs(
+      p->program, EffectiveConstants(Resolve(p->program, p->plan, Float(), none)), options);
   if (!t.program) return "unsupported: " + t.unsupported;
   std::string text = AtifsText(*t.program);
   // Drop the constant lines: the cases below state only the calls.

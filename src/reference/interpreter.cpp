@@ -16,7 +16,8 @@
 //   do not write depth hold 0 in RunResult::depth.
 // - texbeml scales rgb only (NV OFFSET_TEXTURE_2D_SCALE, ps1x-reference.md 5.1), by the
 //   luminance factor clamped to [0,1], in counts: round(count * L) with the profile's rounding.
-// - D3DTTFF_PROJECTED is not modelled (ShaderInputs has no such state).
+// - D3DTTFF_PROJECTED (ps.1.1-1.3 `tex` only): a zero divisor gives 1.0 for each divided
+//   coordinate, as _dw does (ExecutionPlan::TexCoordinate).
 #include "reference/interpreter.h"
 
 #include <fmt/format.h>
@@ -62,23 +63,6 @@ struct Pending {
   uint8_t clipped = 0;
 };
 
-bool IsTexDepthOp(Opcode op) {
-  return op == Opcode::kTexdepth || op == Opcode::kTexm3x2depth;
-}
-
-// Register and channels a stage image shows for one instruction, if any.
-bool WritesRegister(const Instruction& ins) {
-  if (!ins.dst) return false;
-  switch (Info(ins.op).kind) {
-    case OpKind::kArith: return true;
-    case OpKind::kTexture: return ins.op != Opcode::kTexkill && !IsTexDepthOp(ins.op);
-    case OpKind::kDef:
-    case OpKind::kPhase:
-    case OpKind::kNop: return false;
-  }
-  return false;
-}
-
 // Channels of an arithmetic source that the operation reads (for the phase-alpha warning).
 uint8_t ArithSourceChannels(const Instruction& ins) {
   if (ins.op == Opcode::kDp3) return kMaskRgb;
@@ -95,30 +79,37 @@ uint8_t SelectorChannels(Selector sel, uint8_t channels) {
 
 class Interpreter {
  public:
-  Interpreter(const Program& program, const Plan& plan, const Profile& profile,
-              const ShaderInputs& inputs, const ReferenceOptions& options)
-      : m_program(program),
-        m_plan(plan),
-        m_profile(profile),
-        m_color(profile),
-        m_inputs(inputs),
-        m_options(options),
-        m_version(program.version.Number()),
-        m_width(inputs.pixels.width),
-        m_height(inputs.pixels.height) {}
+  explicit Interpreter(const ExecutionPlan& x)
+      : m_x(x),
+        m_program(x.program),
+        m_plan(x.plan),
+        m_profile(*x.profile),
+        m_color(*x.profile),
+        m_options(x.requested),
+        m_version(x.version),
+        m_width(x.width),
+        m_height(x.height) {}
 
   ReferenceOutput Run();
 
  private:
-  // ---- setup
-  void LoadConstants();
-
   // ---- per pixel
   void InitPixel(int x, int y, PixelState* px) const;
   void RunStage(const Stage& stage, PixelState* px, StageResult* result, size_t pixel,
                 TraceStage* trace) const;
   Pending RunArith(const Instruction& ins, const PixelState& px, TraceInstruction* tr) const;
   Pending RunTexture(const Instruction& ins, PixelState* px, TraceInstruction* tr) const;
+  struct TexCall;
+  void Sampled(TexCall* c, const glm::vec3& coord) const;
+  void Stored(TexCall* c, const std::array<double, 4>& real) const;
+  glm::vec4 Source0(TexCall* c) const;
+  float DotTc(TexCall* c) const;
+  void RunKill(TexCall* c) const;
+  void RunBem(TexCall* c) const;
+  void RunMatrix(TexCall* c) const;
+  glm::vec3 Reflection(TexCall* c, const glm::vec3& n) const;
+  void RunPs14Coordinate(TexCall* c) const;
+  void RunTexdepth(TexCall* c) const;
 
   // ---- helpers
   Vec4d ReadRegister(const Register& reg, const PixelState& px) const;
@@ -130,46 +121,30 @@ class Interpreter {
   Vec4d SampleStage(int stage, const glm::vec3& coord, TraceInstruction* tr) const;
   glm::vec3 ProjectedCoord(const glm::vec4& c, uint8_t mods, TraceInstruction* tr) const;
   TraceSource MakeTraceSource(const Source& src, const Vec4d& raw, const Vec4d& modified) const;
-  Vec4d BackgroundRegister() const;
+  std::vector<const Stage*> PrepareStages(RunResult* res) const;
+  Vec4d RunPixel(int x, int y, const std::vector<const Stage*>& live, RunResult* res,
+                 PixelTrace* trace) const;
+  void FinishTrace(const Vec4d& final_r0, PixelTrace* trace) const;
 
+  const ExecutionPlan& m_x;
   const Program& m_program;
   const Plan& m_plan;
   const Profile& m_profile;
   ref::ColorTable m_color;  // v# inputs -> register values
-  const ShaderInputs& m_inputs;
   const ReferenceOptions& m_options;
   int m_version;
   int m_width, m_height;
-  std::array<Vec4d, kMaxConstants> m_constants{};
 };
-
-void Interpreter::LoadConstants() {
-  std::array<glm::vec4, kMaxConstants> values{};
-  // D3D8 turns each def into a constant set at bind time, so a later API set wins (2.1); the last
-  // duplicate def wins (section 4, def).
-  for (const auto& ins : m_program.instructions)
-    if (ins.op == Opcode::kDef && ins.dst && ins.dst->reg.index >= 0 &&
-        ins.dst->reg.index < kMaxConstants)
-      values[ins.dst->reg.index] = {ins.def_values[0], ins.def_values[1], ins.def_values[2],
-                                    ins.def_values[3]};
-  for (int i = 0; i < kMaxConstants; ++i) {
-    if (m_inputs.constant_set[i]) values[i] = m_inputs.constants[i];
-    for (int c = 0; c < 4; ++c) m_constants[i][c] = ref::ConstantValue(values[i][c], m_profile);
-  }
-}
 
 void Interpreter::InitPixel(int x, int y, PixelState* px) const {
   size_t idx = static_cast<size_t>(y) * static_cast<size_t>(m_width) + static_cast<size_t>(x);
-  const PixelInputs& in = m_inputs.pixels;
   for (int i = 0; i < kMaxColors; ++i) {
-    // A missing colour is D3D's missing diffuse colour, white (issue 3 run contract).
-    glm::vec4 c = in.color[i].size() > idx ? in.color[i][idx] : glm::vec4(1, 1, 1, 1);
+    if (!m_x.reads_color[static_cast<size_t>(i)]) continue;
+    glm::vec4 c = m_x.Color(i, idx);
     for (int k = 0; k < 4; ++k) px->v[i][k] = m_color(c[k]);
   }
-  float u = (static_cast<float>(x) + 0.5f) / static_cast<float>(m_width);
-  float v = (static_cast<float>(y) + 0.5f) / static_cast<float>(m_height);
   for (int i = 0; i < kMaxTextureStages; ++i)
-    px->tc[i] = in.texcoord[i].size() > idx ? in.texcoord[i][idx] : glm::vec4(u, v, 0, 1);
+    if (m_x.reads_texcoord[static_cast<size_t>(i)]) px->tc[i] = m_x.Texcoord(i, x, y);
 }
 
 Vec4d Interpreter::ReadRegister(const Register& reg, const PixelState& px) const {
@@ -177,7 +152,7 @@ Vec4d Interpreter::ReadRegister(const Register& reg, const PixelState& px) const
   switch (reg.file) {
     case RegFile::kTemp: return i >= 0 && i < kMaxTemps ? px.r[i] : Vec4d{};
     case RegFile::kTexture: return i >= 0 && i < kMaxTextureStages ? px.t[i] : Vec4d{};
-    case RegFile::kConst: return i >= 0 && i < kMaxConstants ? m_constants[i] : Vec4d{};
+    case RegFile::kConst: return i >= 0 && i < kMaxConstants ? m_x.constants[i] : Vec4d{};
     case RegFile::kColor: return i >= 0 && i < kMaxColors ? px.v[i] : Vec4d{};
   }
   return {};
@@ -233,13 +208,11 @@ Pending Interpreter::RunArith(const Instruction& ins, const PixelState& px,
   if (ins.op == Opcode::kBem) {
     // The bump matrix of stage n = destination register number (section 4, bem), quantized to
     // the grid like a constant but not clamped (docs/arithmetic.md step 4).
-    int stage = std::clamp(ins.dst->reg.index, 0, kMaxTextureStages - 1);
-    const BumpEnv& b = m_inputs.stages[stage].bumpenv;
-    std::array<float, 4> m{b.m00, b.m01, b.m10, b.m11};
+    const StageInputs& st = m_x.stages[std::clamp(ins.dst->reg.index, 0, kMaxTextureStages - 1)];
     for (int k = 0; k < 4; ++k) {
-      ex.bump[k] = {quantized ? ref::RealToCount(m[k], m_profile) : 0,
+      ex.bump[k] = {quantized ? static_cast<int64_t>(st.bem[k]) : 0,
                     quantized ? m_profile.grid_denominator : 1};
-      fl.bump[k] = m[k];
+      fl.bump[k] = st.bumpenv[k];
     }
   }
   std::array<ref::Finished, 4> fin{};
@@ -304,7 +277,7 @@ Vec4d Interpreter::StoreReal(const std::array<double, 4>& real, uint8_t mask,
 Vec4d Interpreter::SampleStage(int stage, const glm::vec3& coord, TraceInstruction* tr) const {
   int s = std::clamp(stage, 0, kMaxTextureStages - 1);
   ref::SampleInfo info;
-  ref::Texel8 texel = ref::Sample(m_inputs.stages[s], coord, &info);
+  ref::Texel8 texel = ref::Sample(m_x.inputs->stages[s], coord, &info);
   Vec4d value = ref::TexelToRegister(texel, m_profile);
   if (tr) {
     tr->address.push_back({"coord", {coord.x, coord.y, coord.z, 0}});
@@ -339,207 +312,221 @@ glm::vec3 Interpreter::ProjectedCoord(const glm::vec4& c, uint8_t mods,
   return out;
 }
 
+// One texture instruction at one pixel while it runs: its stage m, TC(m) and its result.
+struct Interpreter::TexCall {
+  const Instruction& ins;
+  PixelState* px;
+  TraceInstruction* tr;
+  int m = 0;
+  glm::vec4 tc{0};
+  Pending out;
+};
+
+void Interpreter::Sampled(TexCall* c, const glm::vec3& coord) const {
+  c->out.value = SampleStage(c->m, coord, c->tr);
+}
+
+void Interpreter::Stored(TexCall* c, const std::array<double, 4>& real) const {
+  c->out.value = StoreReal(real, c->out.mask, &c->out.clipped);
+  if (c->tr)
+    for (int k = 0; k < 4; ++k)
+      c->tr->exact[k] = m_profile.IsFloat() ? real[k] : real[k] * m_profile.grid_denominator;
+}
+
+glm::vec4 Interpreter::Source0(TexCall* c) const {
+  return c->ins.srcs.empty() ? glm::vec4(0) : TextureSource(c->ins.srcs[0], *c->px, c->tr);
+}
+
+// TC(m).xyz . t(n).rgb in float, in this order (5.1; NVTS "floating-point dot product").
+float Interpreter::DotTc(TexCall* c) const {
+  const glm::vec4 s = Source0(c);
+  const float d = c->tc.x * s.x + c->tc.y * s.y + c->tc.z * s.z;
+  if (c->tr) c->tr->address.push_back({"dot", {d, 0, 0, 0}});
+  return d;
+}
+
+// texkill: discard if any of xyz < 0; the 4th is ignored (5.1, 11.6). 1.4 may test r(m).
+void Interpreter::RunKill(TexCall* c) const {
+  glm::vec4 tested = c->tc;
+  if (m_version >= 14 && c->ins.dst->reg.file == RegFile::kTemp) {
+    Vec4d r = ReadRegister(c->ins.dst->reg, *c->px);  // 1.4 tests the register's contents
+    tested = glm::vec4(Real(r[0]), Real(r[1]), Real(r[2]), Real(r[3]));
+  }
+  const bool kill = tested.x < 0 || tested.y < 0 || tested.z < 0;
+  c->px->killed = c->px->killed || kill;
+  if (c->tr) {
+    c->tr->address.push_back({"tested", {tested.x, tested.y, tested.z, tested.w}});
+    c->tr->killed = kill;
+  }
+}
+
+// texbem/texbeml: u' = TC(m).u + M00 du + M10 dv; v' = TC(m).v + M01 du + M11 dv with M of
+// stage m (5.1), evaluated left to right in float; texbeml scales rgb by the luminance.
+void Interpreter::RunBem(TexCall* c) const {
+  const glm::vec4 s = Source0(c);
+  const StageInputs& b = m_x.stages[static_cast<size_t>(c->m)];
+  const float u = c->tc.x + b.bumpenv[0] * s.x + b.bumpenv[2] * s.y;
+  const float v = c->tc.y + b.bumpenv[1] * s.x + b.bumpenv[3] * s.y;
+  Sampled(c, glm::vec3(u, v, c->tc.z));
+  if (c->ins.op != Opcode::kTexbeml) return;
+  // L = clamp(t(n).b * LSCALE + LOFFSET, 0, 1) (NVTS, DXBC clamp), applied to rgb.
+  const float l = std::clamp(s.z * b.luminance[0] + b.luminance[1], 0.0f, 1.0f);
+  for (int k = 0; k < 3; ++k) {
+    const float scaled = static_cast<float>(c->out.value[k]) * l;
+    c->out.value[k] = m_profile.IsFloat()
+                          ? static_cast<double>(scaled)
+                          : static_cast<double>(m_profile.rounding == Rounding::kNearest
+                                                    ? std::floor(scaled + 0.5f)
+                                                    : std::floor(scaled));
+  }
+  if (c->tr) c->tr->address.push_back({"luminance", {l, 0, 0, 0}});
+}
+
+// The rows of texm3x2* / texm3x3*: the pads keep their float dot products in the pixel's
+// addressing state (7.1); the final row uses them.
+void Interpreter::RunMatrix(TexCall* c) const {
+  PixelState* px = c->px;
+  const float d = DotTc(c);
+  switch (c->ins.op) {
+    case Opcode::kTexm3x2pad:
+    case Opcode::kTexm3x3pad: {
+      // t(m) shows the dot product stored like texdp3, but that copy is never read back (the
+      // pad's register is unusable afterwards) so its clipping is not counted.
+      if (px->dot_count >= 2) px->dot_count = 0;
+      px->dots[static_cast<size_t>(px->dot_count++)] = d;
+      uint8_t ignored = 0;
+      c->out.value = StoreReal({d, d, d, d}, c->out.mask, &ignored);
+      return;
+    }
+    case Opcode::kTexm3x2tex: Sampled(c, glm::vec3(px->dots[0], d, 0.0f)); break;  // (u', v')
+    case Opcode::kTexm3x2depth: {  // depth = (w == 0) ? 1 : u'/w, clamped to [0,1] (Wine)
+      px->depth = std::clamp(d == 0.0f ? 1.0f : px->dots[0] / d, 0.0f, 1.0f);
+      px->has_depth = true;
+      if (c->tr) c->tr->address.push_back({"depth", {px->depth, 0, 0, 0}});
+      break;
+    }
+    case Opcode::kTexm3x3tex: Sampled(c, glm::vec3(px->dots[0], px->dots[1], d)); break;
+    case Opcode::kTexm3x3: Stored(c, {px->dots[0], px->dots[1], d, 1.0}); break;
+    default: Sampled(c, Reflection(c, glm::vec3(px->dots[0], px->dots[1], d))); break;
+  }
+  px->dot_count = 0;
+}
+
+// texm3x3spec/vspec: N = (u', v', w'); E = c# (spec) or (TC(m-2).q, TC(m-1).q, TC(m).q)
+// (vspec); R = 2 (N.E) / (N.N) N - E (NVTS, 9.3), in float in this order; N = 0 gives R = -E.
+glm::vec3 Interpreter::Reflection(TexCall* c, const glm::vec3& n) const {
+  glm::vec3 e;
+  if (c->ins.op == Opcode::kTexm3x3spec) {
+    Vec4d k = c->ins.srcs.size() > 1 ? ReadRegister(c->ins.srcs[1].reg, *c->px) : Vec4d{};
+    e = glm::vec3(Real(k[0]), Real(k[1]), Real(k[2]));
+  } else {
+    e = glm::vec3(c->px->tc[static_cast<size_t>(std::max(c->m - 2, 0))].w,
+                  c->px->tc[static_cast<size_t>(std::max(c->m - 1, 0))].w, c->tc.w);
+  }
+  const float ne = n.x * e.x + n.y * e.y + n.z * e.z;
+  const float nn = n.x * n.x + n.y * n.y + n.z * n.z;
+  const float scale = nn == 0.0f ? 0.0f : 2.0f * ne / nn;
+  const glm::vec3 r(scale * n.x - e.x, scale * n.y - e.y, scale * n.z - e.z);
+  if (c->tr) {
+    c->tr->address.push_back({"N", {n.x, n.y, n.z, 0}});
+    c->tr->address.push_back({"E", {e.x, e.y, e.z, 0}});
+    c->tr->address.push_back({"R", {r.x, r.y, r.z, 0}});
+  }
+  return r;
+}
+
+// ps.1.4 texld/texcrd (5.2): r(m) from t(n) (.xyz or .xyw) or, in phase 2 (texld), r(n).xyz.
+void Interpreter::RunPs14Coordinate(TexCall* c) const {
+  glm::vec4 coords(0);
+  uint8_t mods = 0;
+  if (!c->ins.srcs.empty()) {
+    const Source& src = c->ins.srcs[0];
+    mods = src.mods;
+    if (src.reg.file == RegFile::kTexture) {
+      const glm::vec4 t = c->px->tc[static_cast<size_t>(std::clamp(src.reg.index, 0, 5))];
+      coords = src.swizzle == TexSwizzle::kXyw ? glm::vec4(t.x, t.y, t.w, t.w) : t;
+      if (c->tr) c->tr->address.push_back({"selected", {coords.x, coords.y, coords.z, coords.w}});
+    } else {
+      Vec4d r = ReadRegister(src.reg, *c->px);
+      coords = glm::vec4(Real(r[0]), Real(r[1]), Real(r[2]), Real(r[3]));
+      if (c->tr) c->tr->sources.push_back(MakeTraceSource(src, r, r));
+    }
+  }
+  const glm::vec3 coord = ProjectedCoord(coords, mods, c->tr);
+  if (c->ins.op == Opcode::kTexld)
+    Sampled(c, coord);
+  else  // texcrd: no [0,1] clamp (11.4); the 4th channel is undefined: 0
+    Stored(c, {coord.x, coord.y, coord.z, 0.0});
+}
+
+// texdepth: depth = r5.r / r5.g, 1.0 when r5.g == 0 (5.2); r5.g capped at 1 and the result
+// clamped to [0,1] as Wine's tests show (11.3).
+void Interpreter::RunTexdepth(TexCall* c) const {
+  const Vec4d r = ReadRegister(c->ins.dst->reg, *c->px);
+  const float num = Real(r[0]);
+  const float den = std::min(Real(r[1]), 1.0f);
+  c->px->depth = std::clamp(den == 0.0f ? 1.0f : num / den, 0.0f, 1.0f);
+  c->px->has_depth = true;
+  if (c->tr) c->tr->address.push_back({"depth", {c->px->depth, num, den, 0}});
+}
+
 Pending Interpreter::RunTexture(const Instruction& ins, PixelState* px,
                                 TraceInstruction* tr) const {
-  Pending out;
-  if (!ins.dst) return out;
-  const int m = std::clamp(ins.dst->reg.index, 0, kMaxTextureStages - 1);
-  const glm::vec4 tc = px->tc[m];
-  out.reg = ins.dst->reg;
-  out.mask =
-      m_version >= 14 ? ins.dst->mask : static_cast<uint8_t>(kMaskAll);  // 1.1-1.3: no masks (5.1)
-  out.writes = WritesRegister(ins);
-  auto sampled = [&](const glm::vec3& coord) { out.value = SampleStage(m, coord, tr); };
-  auto stored = [&](const std::array<double, 4>& real) {
-    out.value = StoreReal(real, out.mask, &out.clipped);
-    if (tr)
-      for (int c = 0; c < 4; ++c)
-        tr->exact[c] = m_profile.IsFloat() ? real[c] : real[c] * m_profile.grid_denominator;
-  };
-  auto src0 = [&]() {
-    return ins.srcs.empty() ? glm::vec4(0) : TextureSource(ins.srcs[0], *px, tr);
-  };
-  auto dot_tc = [&](const glm::vec4& s) {
-    // TC(m).xyz . t(n).rgb in float, in this order (5.1; NVTS "floating-point dot product").
-    float d = tc.x * s.x + tc.y * s.y + tc.z * s.z;
-    if (tr) tr->address.push_back({"dot", {d, 0, 0, 0}});
-    return d;
-  };
-  if (tr) tr->address.push_back({"tc", {tc.x, tc.y, tc.z, tc.w}});
-
+  if (!ins.dst) return {};
+  TexCall c{ins, px, tr, 0, glm::vec4(0), Pending{}};
+  c.m = std::clamp(ins.dst->reg.index, 0, kMaxTextureStages - 1);
+  c.tc = px->tc[static_cast<size_t>(c.m)];
+  c.out.reg = ins.dst->reg;
+  // 1.1-1.3: no masks (5.1)
+  c.out.mask = m_version >= 14 ? ins.dst->mask : static_cast<uint8_t>(kMaskAll);
+  c.out.writes = WritesRegister(ins);
+  if (tr && m_x.reads_texcoord[static_cast<size_t>(c.m)])
+    tr->address.push_back({"tc", {c.tc.x, c.tc.y, c.tc.z, c.tc.w}});
   switch (ins.op) {
-    case Opcode::kTex:  // t(m) = Sample(m, TC(m))
-      sampled(glm::vec3(tc));
+    case Opcode::kTex: {  // t(m) = Sample(m, TC(m)), projected when the stage says so
+      const glm::vec3 coord = m_x.TexCoordinate(c.m, c.tc);
+      if (tr && m_x.stages[static_cast<size_t>(c.m)].projected)
+        tr->address.push_back({"projected", {coord.x, coord.y, coord.z, 0}});
+      Sampled(&c, coord);
       break;
+    }
     case Opcode::kTexcoord:  // t(m) = clamp((u, v, w, 1), 0, 1) (5.1, 11.4)
-      stored({std::clamp<double>(tc.x, 0, 1), std::clamp<double>(tc.y, 0, 1),
-              std::clamp<double>(tc.z, 0, 1), 1.0});
+      Stored(&c, {std::clamp<double>(c.tc.x, 0, 1), std::clamp<double>(c.tc.y, 0, 1),
+                  std::clamp<double>(c.tc.z, 0, 1), 1.0});
       break;
-    case Opcode::kTexkill: {  // discard if any of xyz < 0; the 4th is ignored (5.1, 11.6)
-      glm::vec4 tested = tc;
-      if (m_version >= 14 && ins.dst->reg.file == RegFile::kTemp) {
-        Vec4d r = ReadRegister(ins.dst->reg, *px);  // 1.4 tests the register's contents
-        tested = glm::vec4(Real(r[0]), Real(r[1]), Real(r[2]), Real(r[3]));
-      }
-      bool kill = tested.x < 0 || tested.y < 0 || tested.z < 0;
-      px->killed = px->killed || kill;
-      if (tr) {
-        tr->address.push_back({"tested", {tested.x, tested.y, tested.z, tested.w}});
-        tr->killed = kill;
-      }
-      break;
-    }
+    case Opcode::kTexkill: RunKill(&c); break;
     case Opcode::kTexbem:
-    case Opcode::kTexbeml: {
-      // u' = TC(m).u + M00 du + M10 dv; v' = TC(m).v + M01 du + M11 dv with M of stage m (5.1),
-      // evaluated left to right in float.
-      glm::vec4 s = src0();
-      const BumpEnv& b = m_inputs.stages[m].bumpenv;
-      float u = tc.x + b.m00 * s.x + b.m10 * s.y;
-      float v = tc.y + b.m01 * s.x + b.m11 * s.y;
-      sampled(glm::vec3(u, v, tc.z));
-      if (ins.op == Opcode::kTexbeml) {
-        // L = clamp(t(n).b * LSCALE + LOFFSET, 0, 1) (NVTS, DXBC clamp), applied to rgb.
-        float l = std::clamp(s.z * b.lscale + b.loffset, 0.0f, 1.0f);
-        for (int c = 0; c < 3; ++c) {
-          float scaled = static_cast<float>(out.value[c]) * l;
-          out.value[c] = m_profile.IsFloat()
-                             ? static_cast<double>(scaled)
-                             : static_cast<double>(m_profile.rounding == Rounding::kNearest
-                                                       ? std::floor(scaled + 0.5f)
-                                                       : std::floor(scaled));
-        }
-        if (tr) tr->address.push_back({"luminance", {l, 0, 0, 0}});
-      }
-      break;
-    }
+    case Opcode::kTexbeml: RunBem(&c); break;
     case Opcode::kTexreg2ar: {  // Sample(m, (t(n).a, t(n).r))
-      glm::vec4 s = src0();
-      sampled(glm::vec3(s.w, s.x, 0.0f));
+      const glm::vec4 s = Source0(&c);
+      Sampled(&c, glm::vec3(s.w, s.x, 0.0f));
       break;
     }
     case Opcode::kTexreg2gb: {  // Sample(m, (t(n).g, t(n).b))
-      glm::vec4 s = src0();
-      sampled(glm::vec3(s.y, s.z, 0.0f));
+      const glm::vec4 s = Source0(&c);
+      Sampled(&c, glm::vec3(s.y, s.z, 0.0f));
       break;
     }
-    case Opcode::kTexreg2rgb: {  // Sample(m, t(n).rgb)
-      glm::vec4 s = src0();
-      sampled(glm::vec3(s));
-      break;
-    }
+    case Opcode::kTexreg2rgb: Sampled(&c, glm::vec3(Source0(&c))); break;  // Sample(m, t(n).rgb)
     case Opcode::kTexm3x2pad:
-    case Opcode::kTexm3x3pad: {
-      // One row of the matrix. The float dot product feeds the final row (addressing maths in
-      // float, 7.1); t(m) shows it stored like texdp3, but that copy is never read back (the
-      // pad's register is unusable afterwards) so its clipping is not counted.
-      float d = dot_tc(src0());
-      if (px->dot_count >= 2) px->dot_count = 0;
-      px->dots[px->dot_count++] = d;
-      uint8_t ignored = 0;
-      out.value = StoreReal({d, d, d, d}, out.mask, &ignored);
-      break;
-    }
-    case Opcode::kTexm3x2tex: {  // Sample(m+1, (u', v'))
-      float d = dot_tc(src0());
-      sampled(glm::vec3(px->dots[0], d, 0.0f));
-      px->dot_count = 0;
-      break;
-    }
-    case Opcode::kTexm3x2depth: {  // depth = (w == 0) ? 1 : u'/w, clamped to [0,1] (Wine)
-      float w = dot_tc(src0());
-      float depth = w == 0.0f ? 1.0f : px->dots[0] / w;
-      px->depth = std::clamp(depth, 0.0f, 1.0f);
-      px->has_depth = true;
-      px->dot_count = 0;
-      if (tr) tr->address.push_back({"depth", {px->depth, 0, 0, 0}});
-      break;
-    }
-    case Opcode::kTexm3x3tex: {  // Sample(m+2, (u', v', w'))
-      float d = dot_tc(src0());
-      sampled(glm::vec3(px->dots[0], px->dots[1], d));
-      px->dot_count = 0;
-      break;
-    }
-    case Opcode::kTexm3x3: {  // t(m+2) = (u', v', w', 1)
-      float d = dot_tc(src0());
-      stored({px->dots[0], px->dots[1], d, 1.0});
-      px->dot_count = 0;
-      break;
-    }
+    case Opcode::kTexm3x3pad:
+    case Opcode::kTexm3x2tex:
+    case Opcode::kTexm3x2depth:
+    case Opcode::kTexm3x3tex:
+    case Opcode::kTexm3x3:
     case Opcode::kTexm3x3spec:
-    case Opcode::kTexm3x3vspec: {
-      // N = (u', v', w'); E = c# (spec) or (TC(m).q, TC(m+1).q, TC(m+2).q) (vspec);
-      // R = 2 (N.E) / (N.N) N - E (NVTS, 9.3), in float in this order; N = 0 gives R = -E.
-      float d = dot_tc(src0());
-      glm::vec3 n(px->dots[0], px->dots[1], d);
-      glm::vec3 e;
-      if (ins.op == Opcode::kTexm3x3spec) {
-        Vec4d c = ins.srcs.size() > 1 ? ReadRegister(ins.srcs[1].reg, *px) : Vec4d{};
-        e = glm::vec3(Real(c[0]), Real(c[1]), Real(c[2]));
-      } else {
-        e = glm::vec3(px->tc[std::max(m - 2, 0)].w, px->tc[std::max(m - 1, 0)].w, tc.w);
-      }
-      float ne = n.x * e.x + n.y * e.y + n.z * e.z;
-      float nn = n.x * n.x + n.y * n.y + n.z * n.z;
-      float scale = nn == 0.0f ? 0.0f : 2.0f * ne / nn;
-      glm::vec3 r(scale * n.x - e.x, scale * n.y - e.y, scale * n.z - e.z);
-      if (tr) {
-        tr->address.push_back({"N", {n.x, n.y, n.z, 0}});
-        tr->address.push_back({"E", {e.x, e.y, e.z, 0}});
-        tr->address.push_back({"R", {r.x, r.y, r.z, 0}});
-      }
-      sampled(r);
-      px->dot_count = 0;
-      break;
-    }
+    case Opcode::kTexm3x3vspec: RunMatrix(&c); break;
     case Opcode::kTexdp3: {  // t(m).rgba = TC(m).xyz . t(n).rgb
-      double d = dot_tc(src0());
-      stored({d, d, d, d});
+      const double d = DotTc(&c);
+      Stored(&c, {d, d, d, d});
       break;
     }
-    case Opcode::kTexdp3tex: {  // Sample(m, (TC(m).xyz . t(n).rgb, 0, 0)): a 1D lookup
-      float d = dot_tc(src0());
-      sampled(glm::vec3(d, 0.0f, 0.0f));
+    case Opcode::kTexdp3tex:  // Sample(m, (TC(m).xyz . t(n).rgb, 0, 0)): a 1D lookup
+      Sampled(&c, glm::vec3(DotTc(&c), 0.0f, 0.0f));
       break;
-    }
     case Opcode::kTexld:
-    case Opcode::kTexcrd: {
-      // ps.1.4 (5.2): r(m) from t(n) (.xyz or .xyw) or, in phase 2 (texld), r(n).xyz.
-      glm::vec4 c(0);
-      uint8_t mods = 0;
-      if (!ins.srcs.empty()) {
-        const Source& src = ins.srcs[0];
-        mods = src.mods;
-        if (src.reg.file == RegFile::kTexture) {
-          glm::vec4 t = px->tc[std::clamp(src.reg.index, 0, kMaxTextureStages - 1)];
-          c = src.swizzle == TexSwizzle::kXyw ? glm::vec4(t.x, t.y, t.w, t.w) : t;
-          if (tr) tr->address.push_back({"selected", {c.x, c.y, c.z, c.w}});
-        } else {
-          Vec4d r = ReadRegister(src.reg, *px);
-          c = glm::vec4(Real(r[0]), Real(r[1]), Real(r[2]), Real(r[3]));
-          if (tr) tr->sources.push_back(MakeTraceSource(src, r, r));
-        }
-      }
-      glm::vec3 coord = ProjectedCoord(c, mods, tr);
-      if (ins.op == Opcode::kTexld)
-        sampled(coord);
-      else  // texcrd: no [0,1] clamp (11.4); the 4th channel is undefined: 0
-        stored({coord.x, coord.y, coord.z, 0.0});
-      break;
-    }
-    case Opcode::kTexdepth: {
-      // depth = r5.r / r5.g, 1.0 when r5.g == 0 (5.2); r5.g capped at 1 and the result clamped
-      // to [0,1] as Wine's tests show (11.3).
-      Vec4d r = ReadRegister(ins.dst->reg, *px);
-      float num = Real(r[0]);
-      float den = std::min(Real(r[1]), 1.0f);
-      float depth = den == 0.0f ? 1.0f : num / den;
-      px->depth = std::clamp(depth, 0.0f, 1.0f);
-      px->has_depth = true;
-      if (tr) tr->address.push_back({"depth", {px->depth, num, den, 0}});
-      break;
-    }
+    case Opcode::kTexcrd: RunPs14Coordinate(&c); break;
+    case Opcode::kTexdepth: RunTexdepth(&c); break;
     case Opcode::kAdd:
     case Opcode::kSub:
     case Opcode::kMul:
@@ -555,8 +542,8 @@ Pending Interpreter::RunTexture(const Instruction& ins, PixelState* px,
     case Opcode::kDef:
     case Opcode::kPhase: break;
   }
-  if (tr) tr->result = out.value;
-  return out;
+  if (tr) tr->result = c.out.value;
+  return c.out;
 }
 
 void Interpreter::RunStage(const Stage& stage, PixelState* px, StageResult* result, size_t pixel,
@@ -613,14 +600,76 @@ void Interpreter::RunStage(const Stage& stage, PixelState* px, StageResult* resu
   }
 }
 
-Vec4d Interpreter::BackgroundRegister() const {
-  Vec4d out{};
-  for (int c = 0; c < 4; ++c) {
-    double b = m_inputs.pixels.background[c];
-    out[c] = m_profile.IsFloat() ? static_cast<double>(static_cast<float>(b))
-                                 : static_cast<double>(ref::RealToCount(b, m_profile));
+// Each live stage's result slot, with images of the registers it writes when they were asked
+// for; the live stages in order.
+std::vector<const Stage*> Interpreter::PrepareStages(RunResult* res) const {
+  std::vector<const Stage*> live;
+  for (const auto& st : m_plan.stages) {
+    if (!st.live) continue;
+    live.push_back(&st);
+    StageResult sr;
+    sr.stage = st.index;
+    sr.instructions = st.instructions;
+    for (int index : st.instructions) {
+      const Instruction& ins = m_program.instructions[static_cast<size_t>(index)];
+      if (!m_options.keep_stage_images || !WritesRegister(ins)) continue;
+      const uint8_t mask = WrittenMask(ins, m_version);
+      auto it = std::find_if(sr.written.begin(), sr.written.end(),
+                             [&](const RegisterImage& im) { return im.reg == ins.dst->reg; });
+      if (it != sr.written.end()) {
+        it->mask |= mask;
+        continue;
+      }
+      RegisterImage im;
+      im.reg = ins.dst->reg;
+      im.mask = mask;
+      im.width = m_width;
+      im.height = m_height;
+      im.values.assign(m_x.pixels, glm::vec4(0));
+      sr.written.push_back(std::move(im));
+    }
+    res->stages.push_back(std::move(sr));
   }
-  return out;
+  return live;
+}
+
+// Runs the live stages at one covered pixel; returns its final r0.
+Vec4d Interpreter::RunPixel(int x, int y, const std::vector<const Stage*>& live, RunResult* res,
+                            PixelTrace* trace) const {
+  const size_t idx = static_cast<size_t>(y) * static_cast<size_t>(m_width) + static_cast<size_t>(x);
+  PixelState px;
+  InitPixel(x, y, &px);
+  bool alpha_lost = false;
+  for (size_t s = 0; s < live.size(); ++s) {
+    const Stage& st = *live[s];
+    if (!alpha_lost && m_x.AfterPhase(st)) {
+      for (auto& r : px.r) r[3] = 0;  // ps1x-reference.md 2.5: alpha lost at `phase`
+      alpha_lost = true;
+    }
+    TraceStage* ts = nullptr;
+    if (trace) {
+      trace->stages.emplace_back();
+      ts = &trace->stages.back();
+      ts->stage = st.index;
+    }
+    RunStage(st, &px, &res->stages[s], idx, ts);
+  }
+  if (!alpha_lost && m_x.has_phase)
+    for (auto& r : px.r) r[3] = 0;
+  if (px.has_depth && m_x.has_depth) res->depth[idx] = px.depth;
+  if (trace) trace->killed = px.killed;
+  if (!px.killed) return px.r[0];
+  if (m_x.has_kill) res->killed[idx] = 1;
+  return m_x.background;
+}
+
+void Interpreter::FinishTrace(const Vec4d& final_r0, PixelTrace* trace) const {
+  trace->final_counts = final_r0;
+  for (int c = 0; c < 4; ++c) {
+    trace->final_real[c] =
+        m_profile.IsFloat() ? final_r0[c] : final_r0[c] / m_profile.grid_denominator;
+    trace->final_8bit[c] = RegisterToUnorm8(final_r0[c], m_profile);
+  }
 }
 
 ReferenceOutput Interpreter::Run() {
@@ -629,119 +678,34 @@ ReferenceOutput Interpreter::Run() {
   res.width = m_width;
   res.height = m_height;
   res.grid_denominator = m_profile.grid_denominator;
-  const size_t pixels =
-      static_cast<size_t>(std::max(m_width, 0)) * static_cast<size_t>(std::max(m_height, 0));
-  LoadConstants();
   CheckPhaseAlpha(m_program, &output.diagnostics);
-
-  // Live stages in order, each with its stage-result slot and images of the registers written.
-  const size_t boundary = PhaseBoundary(m_program);
-  std::vector<const Stage*> live;
-  for (const auto& st : m_plan.stages) {
-    if (!st.live) continue;
-    live.push_back(&st);
-    StageResult sr;
-    sr.stage = st.index;
-    sr.instructions = st.instructions;
-    if (m_options.keep_stage_images) {
-      for (int index : st.instructions) {
-        const Instruction& ins = m_program.instructions[static_cast<size_t>(index)];
-        if (!WritesRegister(ins)) continue;
-        uint8_t mask = m_version >= 14 || Info(ins.op).kind == OpKind::kArith
-                           ? ins.dst->mask
-                           : static_cast<uint8_t>(kMaskAll);
-        auto it = std::find_if(sr.written.begin(), sr.written.end(),
-                               [&](const RegisterImage& im) { return im.reg == ins.dst->reg; });
-        if (it != sr.written.end()) {
-          it->mask |= mask;
-          continue;
-        }
-        RegisterImage im;
-        im.reg = ins.dst->reg;
-        im.mask = mask;
-        im.width = m_width;
-        im.height = m_height;
-        im.values.assign(pixels, glm::vec4(0));
-        sr.written.push_back(std::move(im));
-      }
-    }
-    res.stages.push_back(std::move(sr));
-  }
-  bool has_kill = false, has_depth = false;
-  for (const Stage* st : live)
-    for (int index : st->instructions) {
-      Opcode op = m_program.instructions[static_cast<size_t>(index)].op;
-      has_kill = has_kill || op == Opcode::kTexkill;
-      has_depth = has_depth || IsTexDepthOp(op);
-    }
-  if (has_kill) res.killed.assign(pixels, 0);
-  if (has_depth) res.depth.assign(pixels, 0.0f);
+  const std::vector<const Stage*> live = PrepareStages(&res);
+  if (m_x.has_kill) res.killed.assign(m_x.pixels, 0);
+  if (m_x.has_depth) res.depth.assign(m_x.pixels, 0.0f);
   res.r0.reg = Register{RegFile::kTemp, 0};
   res.r0.mask = kMaskAll;
   res.r0.width = m_width;
   res.r0.height = m_height;
-  res.r0.values.assign(pixels, glm::vec4(0));
+  res.r0.values.assign(m_x.pixels, glm::vec4(0));
 
-  const Vec4d background = BackgroundRegister();
   std::optional<std::pair<int, int>> trace_at = m_options.trace_pixel;
   if (trace_at && (trace_at->first < 0 || trace_at->first >= m_width || trace_at->second < 0 ||
                    trace_at->second >= m_height))
     trace_at.reset();
-
   for (int y = 0; y < m_height; ++y) {
     for (int x = 0; x < m_width; ++x) {
       size_t idx = static_cast<size_t>(y) * static_cast<size_t>(m_width) + static_cast<size_t>(x);
-      bool traced = trace_at && trace_at->first == x && trace_at->second == y;
       PixelTrace* trace = nullptr;
-      if (traced) {
+      if (trace_at && trace_at->first == x && trace_at->second == y) {
         output.trace.emplace();
         trace = &*output.trace;
         trace->x = x;
         trace->y = y;
+        trace->covered = m_x.covered[idx] != 0;
       }
-      bool covered = m_inputs.pixels.coverage.empty() ||
-                     (idx < m_inputs.pixels.coverage.size() && m_inputs.pixels.coverage[idx] != 0);
-      Vec4d final_r0 = background;
-      if (covered) {
-        PixelState px;
-        InitPixel(x, y, &px);
-        bool alpha_lost = false;
-        for (size_t s = 0; s < live.size(); ++s) {
-          const Stage& st = *live[s];
-          if (!alpha_lost && !st.instructions.empty() &&
-              static_cast<size_t>(st.instructions[0]) > boundary) {
-            for (auto& r : px.r) r[3] = 0;  // ps1x-reference.md 2.5: alpha lost at `phase`
-            alpha_lost = true;
-          }
-          TraceStage* ts = nullptr;
-          if (trace) {
-            trace->stages.emplace_back();
-            ts = &trace->stages.back();
-            ts->stage = st.index;
-          }
-          RunStage(st, &px, &res.stages[s], idx, ts);
-        }
-        if (!alpha_lost && boundary < m_program.instructions.size())
-          for (auto& r : px.r) r[3] = 0;
-        if (px.has_depth && has_depth) res.depth[idx] = px.depth;
-        if (px.killed) {
-          if (has_kill) res.killed[idx] = 1;
-        } else {
-          final_r0 = px.r[0];
-        }
-        if (trace) trace->killed = px.killed;
-      } else if (trace) {
-        trace->covered = false;
-      }
+      const Vec4d final_r0 = m_x.covered[idx] ? RunPixel(x, y, live, &res, trace) : m_x.background;
       for (int c = 0; c < 4; ++c) res.r0.values[idx][c] = static_cast<float>(final_r0[c]);
-      if (trace) {
-        trace->final_counts = final_r0;
-        for (int c = 0; c < 4; ++c) {
-          trace->final_real[c] =
-              m_profile.IsFloat() ? final_r0[c] : final_r0[c] / m_profile.grid_denominator;
-          trace->final_8bit[c] = RegisterToUnorm8(final_r0[c], m_profile);
-        }
-      }
+      if (trace) FinishTrace(final_r0, trace);
     }
   }
   for (const auto& sr : res.stages)
@@ -800,10 +764,13 @@ int RegisterToUnorm8(double value, const Profile& profile) {
   return static_cast<int>(ref::Round(k * 255, d, Rounding::kNearest));
 }
 
+ReferenceOutput RunReference(const ExecutionPlan& plan) {
+  return Interpreter(plan).Run();
+}
+
 ReferenceOutput RunReference(const Program& program, const Plan& plan, const Profile& profile,
                              const ShaderInputs& inputs, const ReferenceOptions& options) {
-  const Program live = LiveProgram(program, plan);  // only the channels used (plan.h)
-  return Interpreter(live, plan, profile, inputs, options).Run();
+  return RunReference(Resolve(program, plan, profile, inputs, options));
 }
 
 }  // namespace ps1x

@@ -11,6 +11,7 @@
 #include "common/diagnostic.h"
 #include "common/inputs.h"
 #include "profile/profile.h"
+#include "reference/execution_plan.h"
 #include "reference/run_result.h"
 #include "validate/plan.h"
 
@@ -54,11 +55,6 @@ struct PixelTrace {
   std::array<int, 4> final_8bit{};       // as an 8-bit render target holds it
 };
 
-struct ReferenceOptions {
-  std::optional<std::pair<int, int>> trace_pixel;  // (x, y)
-  bool keep_stage_images = true;  // false: only r0 (faster, for benchmarks and searches)
-};
-
 struct ReferenceOutput {
   RunResult result;
   std::optional<PixelTrace> trace;
@@ -75,7 +71,9 @@ int RegisterToUnorm8(double value, const Profile& profile);
 // engines report it alike.
 void CheckPhaseAlpha(const Program& program, Diagnostics* diags);
 
-// Expects a validated program and its plan. Never throws on user input.
+// Runs a resolved plan (execution_plan.h). Never throws on user input.
+ReferenceOutput RunReference(const ExecutionPlan& plan);
+// Expects a validated program and its plan: Resolve, then the above.
 ReferenceOutput RunReference(const Program& program, const Plan& plan, const Profile& profile,
                              const ShaderInputs& inputs, const ReferenceOptions& options = {});
 

@@ -53,14 +53,6 @@ std::array<int, 4> Fetch(const Texture& tex, int face, int x, int y, int z) {
   return k;
 }
 
-bool HasTexels(const Texture& tex) {
-  size_t faces = tex.type == TextureType::kCube ? 6 : 1;
-  size_t depth = tex.type == TextureType::kVolume ? static_cast<size_t>(tex.depth) : 1;
-  return tex.width > 0 && tex.height > 0 && depth > 0 &&
-         tex.texels.size() >=
-             4 * faces * depth * static_cast<size_t>(tex.width) * static_cast<size_t>(tex.height);
-}
-
 }  // namespace
 
 int CubeFace(const glm::vec3& dir, float* s, float* t) {
@@ -92,10 +84,20 @@ int CubeFace(const glm::vec3& dir, float* s, float* t) {
   return face;
 }
 
+bool Sampleable(const StageBinding& stage) {
+  const Texture& tex = stage.texture;
+  const size_t faces = tex.type == TextureType::kCube ? 6 : 1;
+  const size_t depth =
+      tex.type == TextureType::kVolume ? static_cast<size_t>(std::max(tex.depth, 0)) : 1;
+  return stage.bound && tex.width > 0 && tex.height > 0 && depth > 0 &&
+         tex.texels.size() >=
+             4 * faces * depth * static_cast<size_t>(tex.width) * static_cast<size_t>(tex.height);
+}
+
 Texel8 Sample(const StageBinding& stage, const glm::vec3& coord, SampleInfo* info) {
   Texel8 out;  // opaque black, unsigned (ps1x-reference.md 2.4)
   const Texture& tex = stage.texture;
-  if (!stage.bound || !HasTexels(tex)) return out;
+  if (!Sampleable(stage)) return out;
   out.is_signed = SignedChannels(tex.format);
   if (tex.format == TexelFormat::kV8U8) out.is_signed[2] = out.is_signed[3] = false;
 

@@ -52,6 +52,9 @@ struct SampleInfo {
   std::array<int, 3> fraction{};
 };
 
+// Whether a stage has a texture to sample: bound, and its texels cover its size (faces and depth
+// included). Otherwise it samples opaque black (docs/hardware.md 2.4).
+bool Sampleable(const StageBinding& stage);
 Texel8 Sample(const StageBinding& stage, const glm::vec3& coord, SampleInfo* info = nullptr);
 
 // The filtered texel as register values (counts, or reals under `float`).

@@ -110,6 +110,10 @@ inline Plan SimplePlan(const Program& p) {
     st.phase = (p.version.Number() >= 14 && !after_phase) ? 1 : 2;
     plan.stages.push_back(st);
   }
+  // No read analysis here: every colour and texture-coordinate plane counts as read.
+  for (int i = 0; i < kMaxColors; ++i) plan.inputs.push_back({{RegFile::kColor, i}, kMaskAll});
+  for (int i = 0; i < kMaxTextureStages; ++i)
+    plan.inputs.push_back({{RegFile::kTexture, i}, kMaskAll});
   return plan;
 }
 

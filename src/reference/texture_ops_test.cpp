@@ -145,5 +145,40 @@ TEST(TextureOps, Q8W8V8U8AllSigned) {
   EXPECT_EQ(RunPixel(p, Prof("nv2x"), in), (std::array<double, 4>{-255, 253, -127, 128}));
 }
 
+// D3DTTFF_PROJECTED (docs/hardware.md 5.1): `tex` divides the first COUNT-1 coordinates by
+// coordinate COUNT before sampling. A 4x4 texture whose texel (col, row) has red 40 col + 10 row,
+// nearest and wrapping: the sampled texel is (floor(4 u) mod 4, floor(4 v) mod 4), and under
+// nv2x (D = 255) r0.r holds the red byte as its count.
+TEST(TextureOps, TexProjected_DividesByTheLastCoordinate) {
+  std::vector<uint8_t> texels;
+  for (int row = 0; row < 4; ++row)
+    for (int col = 0; col < 4; ++col)
+      texels.insert(texels.end(), {static_cast<uint8_t>(40 * col + 10 * row), 0, 0, 255});
+  ShaderInputs in = Frame(1, 1);
+  in.stages[0] = Texture2D(4, 4, texels);
+  const Program tex =
+      MakeProgram(11, {Ins(Opcode::kTex, DT(0), {}), Ins(Opcode::kMov, DR(0), {T(0)})});
+  // Not projected: (0.5, 0.25) -> texel (2, 1) -> 90.
+  in.pixels.texcoord[0] = {glm::vec4(0.5f, 0.25f, 0.0f, 2.0f)};
+  EXPECT_EQ(RunPixel(tex, Prof("nv2x"), in)[0], 90);
+  // COUNT4: (0.5 / 2, 0.25 / 2) = (0.25, 0.125) -> texel (1, 0) -> 40.
+  in.stages[0].projected = 4;
+  EXPECT_EQ(RunPixel(tex, Prof("nv2x"), in)[0], 40);
+  // COUNT3: divided by z = 0.5: (0.375, 0.625) -> (0.75, 1.25) -> texel (3, 5 mod 4 = 1) -> 130.
+  in.stages[0].projected = 3;
+  in.pixels.texcoord[0] = {glm::vec4(0.375f, 0.625f, 0.5f, 7.0f)};
+  EXPECT_EQ(RunPixel(tex, Prof("nv2x"), in)[0], 130);
+  // COUNT2: u / v = 0.375 / 0.625 = 0.6, the 2nd coordinate is 0 -> texel (2, 0) -> 80.
+  in.stages[0].projected = 2;
+  EXPECT_EQ(RunPixel(tex, Prof("nv2x"), in)[0], 80);
+  // A zero divisor gives 1.0 for each divided coordinate (as _dw does): (1, 1) -> texel (0, 0).
+  in.stages[0].projected = 4;
+  in.pixels.texcoord[0] = {glm::vec4(0.3f, 0.6f, 0.0f, 0.0f)};
+  EXPECT_EQ(RunPixel(tex, Prof("nv2x"), in)[0], 0);
+  // ps.1.4 ignores the flag: texld samples (0.3, 0.6) -> texel (1, 2) -> 60.
+  const Program texld = MakeProgram(14, {Ins(Opcode::kTexld, DR(0), {T(0)})});
+  EXPECT_FLOAT_EQ(static_cast<float>(RunPixel(texld, Prof("float"), in)[0]), 60.0f / 255.0f);
+}
+
 }  // namespace
 }  // namespace ps1x

@@ -108,7 +108,7 @@ std::vector<Operand> RegisterReads(const Instruction& ins, int version) {
 }
 
 bool HasSideEffect(Opcode op) {
-  return op == Opcode::kTexkill || op == Opcode::kTexdepth || op == Opcode::kTexm3x2depth;
+  return IsKillOp(op) || IsDepthOp(op);
 }
 
 std::optional<Operand> RegisterWrite(const Instruction& ins, int version) {
