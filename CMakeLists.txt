@@ -42,7 +42,7 @@ endfunction()
 set(PS1X_GLSL_DIR ${PROJECT_SOURCE_DIR}/glsl)
 
 # Modules in data-flow order. Each folder's CMakeLists.txt calls ps1x_module.
-foreach(m common asm profile validate reference power image gl codegen engine scene bench golden cli)
+foreach(m common asm profile validate reference power image run gl codegen engine scene bench golden cli)
   if(EXISTS ${PROJECT_SOURCE_DIR}/src/${m}/CMakeLists.txt)
     add_subdirectory(src/${m})
   endif()

@@ -105,7 +105,7 @@ void BM_EmitStages(benchmark::State& state) {
   for (auto _ : state) {
     for (const Stage& s : a.plan.stages) {
       codegen::StageShader out;
-      if (!codegen::EmitArithmeticStage(a.program, s, *a.profile, &out, &why)) {
+      if (!codegen::EmitStage(a.program, s, *a.profile, &out, &why)) {
         state.SkipWithError(why.c_str());
         return;
       }
@@ -120,7 +120,7 @@ void BM_EmitFused(benchmark::State& state) {
   std::string why;
   for (auto _ : state) {
     codegen::FusedShader out;
-    if (!codegen::EmitFusedArithmetic(a.program, a.plan, *a.profile, &out, &why)) {
+    if (!codegen::EmitFused(a.program, a.plan, *a.profile, &out, &why)) {
       state.SkipWithError(why.c_str());
       return;
     }
@@ -138,7 +138,7 @@ struct Gl {
 };
 std::unique_ptr<Gl> MakeGl() {
   auto x = std::make_unique<Gl>();
-  x->context = gl::CreateContext(gl::Backend::kOsMesa, &x->reason);
+  x->context = gl::CreateContext(Backend::kOsMesa, &x->reason);
   if (x->context) {
     x->cache = std::make_unique<gl::ProgramCache>(*x->context);
     x->runner = std::make_unique<gl::PassRunner>(*x->context, x->cache.get());
@@ -199,15 +199,15 @@ BENCHMARK(BM_NativePowPass512)->UseRealTime()->Unit(benchmark::kMillisecond);
 // A whole warm run of the seed's shader through a Session (compile excluded: the first run is
 // made before timing).
 void BM_SessionRun512(benchmark::State& state) {
-  const auto engine = static_cast<engine::EngineKind>(state.range(0));
+  const auto engine = static_cast<Engine>(state.range(0));
   Fixture f = Load("approx-m8-uniform-qa@r200");
   if (!f.ok) {
     state.SkipWithError("fixture does not build");
     return;
   }
-  state.SetLabel(std::string(engine::EngineName(engine)));
+  state.SetLabel(std::string(EngineName(engine)));
   ShaderInputs in = MakeInputs(f.method, 512, 512);
-  engine::Session session(engine::BackendKind::kOsMesa);
+  engine::Session session(Backend::kOsMesa);
   engine::RunRequest req;
   req.program = &f.program;
   req.plan = &f.plan;
@@ -227,9 +227,9 @@ void BM_SessionRun512(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * 512 * 512);
 }
 BENCHMARK(BM_SessionRun512)
-    ->Arg(static_cast<int>(engine::EngineKind::kReference))
-    ->Arg(static_cast<int>(engine::EngineKind::kMultipass))
-    ->Arg(static_cast<int>(engine::EngineKind::kFused))
+    ->Arg(static_cast<int>(Engine::kReference))
+    ->Arg(static_cast<int>(Engine::kMultipass))
+    ->Arg(static_cast<int>(Engine::kFused))
     ->UseRealTime()  // llvmpipe renders on its own threads: CPU time of this one says little
     ->Unit(benchmark::kMillisecond);
 

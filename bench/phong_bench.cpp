@@ -82,16 +82,16 @@ Phong LoadPhong(Filter filter = Filter::kLinear) {
 }
 
 void BM_Phong512(benchmark::State& state) {
-  const auto engine = static_cast<engine::EngineKind>(state.range(0));
+  const auto engine = static_cast<Engine>(state.range(0));
   const Filter filter = state.range(1) != 0 ? Filter::kLinear : Filter::kNearest;
-  state.SetLabel(fmt::format("{}, {}", engine::EngineName(engine),
-                             filter == Filter::kLinear ? "linear" : "nearest"));
+  state.SetLabel(
+      fmt::format("{}, {}", EngineName(engine), filter == Filter::kLinear ? "linear" : "nearest"));
   Phong p = LoadPhong(filter);
   if (!p.error.empty()) {
     state.SkipWithError(p.error.c_str());
     return;
   }
-  engine::Session session(engine::BackendKind::kOsMesa);
+  engine::Session session(Backend::kOsMesa);
   engine::RunRequest req{&p.program, &p.plan, p.profile, &p.inputs, {}};
   req.options.keep_stage_images = false;
   std::string why;
@@ -128,10 +128,10 @@ void BM_Phong512(benchmark::State& state) {
 // Args: engine, then 1 for bilinear maps (the fixture's) or 0 for nearest (how much of the
 // cost is the exact 8-bit filter, which the native pass gets from the texture unit).
 BENCHMARK(BM_Phong512)
-    ->Args({static_cast<int>(engine::EngineKind::kMultipass), 1})
-    ->Args({static_cast<int>(engine::EngineKind::kFused), 1})
-    ->Args({static_cast<int>(engine::EngineKind::kMultipass), 0})
-    ->Args({static_cast<int>(engine::EngineKind::kFused), 0})
+    ->Args({static_cast<int>(Engine::kMultipass), 1})
+    ->Args({static_cast<int>(Engine::kFused), 1})
+    ->Args({static_cast<int>(Engine::kMultipass), 0})
+    ->Args({static_cast<int>(Engine::kFused), 0})
     ->UseRealTime()  // llvmpipe renders on its own threads
     ->Unit(benchmark::kMillisecond);
 
@@ -163,7 +163,7 @@ struct NativeGl {
   std::unique_ptr<gl::PassRunner> runner;
   std::string reason;
   NativeGl() {
-    context = gl::CreateContext(gl::Backend::kOsMesa, &reason);
+    context = gl::CreateContext(Backend::kOsMesa, &reason);
     if (!context) return;
     cache = std::make_unique<gl::ProgramCache>(*context);
     runner = std::make_unique<gl::PassRunner>(*context, cache.get());

@@ -11,7 +11,7 @@ function(ps1x_module_tests name)
   endif()
 endfunction()
 
-foreach(m common asm profile validate reference power image gl codegen engine scene bench golden cli)
+foreach(m common asm profile validate reference power image run gl codegen engine scene bench golden cli)
   if(TARGET ps1x_${m})
     ps1x_module_tests(${m})
   endif()

@@ -95,8 +95,7 @@ int StepsOf(const BenchOptions& o, bool glsl) {
   const int backends = static_cast<int>(o.backends.size());
   if (glsl) return backends;
   int steps = 1;
-  for (engine::EngineKind e : o.engines)
-    steps += e == engine::EngineKind::kReference ? 1 : backends;
+  for (Engine e : o.engines) steps += e == Engine::kReference ? 1 : backends;
   return steps;
 }
 
@@ -225,7 +224,7 @@ void RunPs1xMethod(const BenchOptions& o, const std::vector<BackendSession>& ses
   req.inputs = &sweep;
   req.options.keep_stage_images = false;
   std::string why;
-  auto oracle = session->Run(engine::EngineKind::kReference, req, &why);
+  auto oracle = session->Run(Engine::kReference, req, &why);
   ++*done;
   if (!oracle) {
     r->reason = why;
@@ -253,7 +252,7 @@ void RunPs1xMethod(const BenchOptions& o, const std::vector<BackendSession>& ses
   ShaderInputs sphere_inputs = MakeSphereInputs(m, sphere, kSphereSide);
   engine::RunRequest sreq = req;
   sreq.inputs = &sphere_inputs;
-  if (auto shown = session->Run(engine::EngineKind::kReference, sreq, &why)) {
+  if (auto shown = session->Run(Engine::kReference, sreq, &why)) {
     std::vector<Sample> on_sphere;
     const auto& sv = shown->result.r0.values;
     for (size_t i = 0; i < sphere.size(); ++i)
@@ -265,14 +264,14 @@ void RunPs1xMethod(const BenchOptions& o, const std::vector<BackendSession>& ses
 
   ShaderInputs frame = MakeInputs(m, o.frame_width, o.frame_height);
   for (const BackendSession& b : sessions)
-    for (engine::EngineKind e : o.engines) {
-      const bool gl = e != engine::EngineKind::kReference;
+    for (Engine e : o.engines) {
+      const bool gl = e != Engine::kReference;
       if (!gl && b.session != session) continue;  // the reference uses no GL: timed once
       progress(*done, total,
-               fmt::format("{} {}{}", m.id, engine::EngineName(e), gl ? " on " + b.backend : ""));
+               fmt::format("{} {}{}", m.id, EngineName(e), gl ? " on " + b.backend : ""));
       engine::RunRequest treq = req;
       treq.inputs = &frame;
-      Timing t = TimeRuns(std::string(engine::EngineName(e)), o, [&](OneRun* one, std::string* w) {
+      Timing t = TimeRuns(std::string(EngineName(e)), o, [&](OneRun* one, std::string* w) {
         auto out = b.session->Run(e, treq, w);
         if (!out) return false;
         one->ms = out->milliseconds;
@@ -328,11 +327,10 @@ BenchReport RunBench(const BenchOptions& o, const Progress& progress_in) {
   // The float GLSL passes first, each backend in its own context, released before the engines'
   // sessions make theirs (a GL context is an object passed in, never shared state).
   for (size_t bi = 0; bi < o.backends.size(); ++bi) {
-    const std::string backend(engine::BackendName(o.backends[bi]));
+    const std::string backend(BackendName(o.backends[bi]));
     std::string why_none;
     std::unique_ptr<NativePass> native = NativePass::Create(
-        o.backends[bi] == engine::BackendKind::kEgl ? gl::Backend::kEgl : gl::Backend::kOsMesa,
-        &why_none);
+        o.backends[bi] == Backend::kEgl ? Backend::kEgl : Backend::kOsMesa, &why_none);
     if (native && report.renderer.empty()) report.renderer = native->Renderer();
     for (MethodResult& r : report.results) {
       if (!r.method.fits || !r.method.IsGlsl()) continue;
@@ -345,15 +343,15 @@ BenchReport RunBench(const BenchOptions& o, const Progress& progress_in) {
     if (r.method.family == Family::kExact)
       for (const Timing& t : r.timings)
         if (t.available) report.exact_by_backend[t.backend] = t.ms_per_mpix;
-  const std::string first(engine::BackendName(o.backends.front()));
+  const std::string first(BackendName(o.backends.front()));
   if (report.exact_by_backend.count(first))
     report.exact_ms_per_mpix = report.exact_by_backend[first];
 
   std::vector<std::unique_ptr<engine::Session>> owned;
   std::vector<BackendSession> sessions;
-  for (engine::BackendKind b : o.backends) {
+  for (Backend b : o.backends) {
     owned.push_back(std::make_unique<engine::Session>(b));
-    sessions.push_back({std::string(engine::BackendName(b)), owned.back().get()});
+    sessions.push_back({std::string(BackendName(b)), owned.back().get()});
   }
   for (MethodResult& r : report.results) {
     if (!r.method.fits || r.method.IsGlsl()) continue;

@@ -17,10 +17,9 @@ namespace ps1x::bench {
 
 struct BenchOptions {
   CatalogOptions catalog;
-  std::vector<engine::EngineKind> engines = {
-      engine::EngineKind::kReference, engine::EngineKind::kMultipass, engine::EngineKind::kFused};
+  std::vector<Engine> engines = {Engine::kReference, Engine::kMultipass, Engine::kFused};
   // GL backends the GL engines and native passes are timed on; the first also draws the chart.
-  std::vector<engine::BackendKind> backends = {engine::BackendKind::kOsMesa};
+  std::vector<Backend> backends = {Backend::kOsMesa};
   int repeats = 7;  // timed runs after the warm-up; the median is reported
   int warmup = 1;   // untimed runs after the cold one
   int frame_width = 512, frame_height = 512;

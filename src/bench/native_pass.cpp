@@ -32,7 +32,7 @@ std::string NativeFragmentShader(const std::string& expression) {
          expression + ");\n}\n";
 }
 
-std::unique_ptr<NativePass> NativePass::Create(gl::Backend backend, std::string* reason) {
+std::unique_ptr<NativePass> NativePass::Create(Backend backend, std::string* reason) {
   auto ctx = gl::CreateContext(backend, reason);
   if (!ctx) return nullptr;
   std::unique_ptr<NativePass> p(new NativePass());

@@ -22,7 +22,7 @@ struct NativeRun {
 class NativePass {
  public:
   // nullptr and a reason when the backend gives no context.
-  static std::unique_ptr<NativePass> Create(gl::Backend backend, std::string* reason);
+  static std::unique_ptr<NativePass> Create(Backend backend, std::string* reason);
   ~NativePass();
   NativePass(const NativePass&) = delete;
   NativePass& operator=(const NativePass&) = delete;

@@ -66,12 +66,12 @@ std::vector<Column> Columns(const BenchReport& r) {
   const bool several = r.options.backends.size() > 1;
   std::vector<Column> out;
   for (auto b : r.options.backends) {
-    const std::string backend(engine::BackendName(b));
+    const std::string backend(BackendName(b));
     const std::string at = several ? "@" + backend : "";
     out.push_back({"native-glsl", backend, "native-glsl" + at});
     for (auto e : r.options.engines) {
-      const std::string name(engine::EngineName(e));
-      if (e == engine::EngineKind::kReference) {
+      const std::string name(EngineName(e));
+      if (e == Engine::kReference) {
         if (b == r.options.backends.front()) out.push_back({name, "", name});
       } else {
         out.push_back({name, backend, name + at});
@@ -115,12 +115,12 @@ json ReportJson(const BenchReport& r) {
                   {"repeats", r.options.repeats},
                   {"warmup", r.options.warmup},
                   {"frame", {r.options.frame_width, r.options.frame_height}},
-                  {"backend", std::string(engine::BackendName(r.options.backends.front()))}};
+                  {"backend", std::string(BackendName(r.options.backends.front()))}};
   json backends = json::array();
-  for (auto b : r.options.backends) backends.push_back(std::string(engine::BackendName(b)));
+  for (auto b : r.options.backends) backends.push_back(std::string(BackendName(b)));
   options["backends"] = backends;
   json engines = json::array();
-  for (auto e : r.options.engines) engines.push_back(std::string(engine::EngineName(e)));
+  for (auto e : r.options.engines) engines.push_back(std::string(EngineName(e)));
   options["engines"] = engines;
   json methods = json::array();
   for (const MethodResult& m : r.results) {
@@ -308,7 +308,7 @@ std::vector<ChartPoint> ChartPoints(const BenchReport& r) {
   for (const MethodResult& m : r.results) {
     if (!m.measured) continue;
     const Timing* t = Find(m, m.method.IsGlsl() ? "native-glsl" : engine,
-                           std::string(engine::BackendName(r.options.backends.front())));
+                           std::string(BackendName(r.options.backends.front())));
     if (!t || !t->available) continue;
     ChartPoint p;
     p.profile = m.method.profile;
@@ -381,7 +381,7 @@ std::string PlotScript(const BenchReport& r, const std::string& png_path) {
   s += fmt::format(
       "set ylabel 'ms per megapixel (log): {} engine on {} at {}x{}; float passes: native "
       "GLSL'\n",
-      engine, engine::BackendName(r.options.backends.front()), r.options.frame_width,
+      engine, BackendName(r.options.backends.front()), r.options.frame_width,
       r.options.frame_height);
   s += "set title 'time against error; lines: Pareto front per profile (ps.1.x methods, "
        "labelled)'\n";

@@ -14,6 +14,7 @@
 #include "bench/report.h"
 #include "cli/commands.h"
 #include "common/atomic_file.h"
+#include "common/parse_number.h"
 
 namespace ps1x::cli {
 
@@ -44,14 +45,14 @@ std::string ToOptions(const BenchFlags& f, bench::BenchOptions* o) {
   if (!(f.n >= 1 && f.n <= 1e5)) return fmt::format("--n: expected 1 <= n <= 1e5, found {:g}", f.n);
   o->engines.clear();
   for (const auto& name : SplitList(f.engines)) {
-    auto e = engine::ParseEngine(name);
+    auto e = ParseEngine(name);
     if (!e)
       return fmt::format("--engines: expected reference, multipass or fused, found '{}'", name);
     o->engines.push_back(*e);
   }
   o->backends.clear();
   for (const auto& name : SplitList(f.backend)) {
-    auto b = engine::ParseBackend(name);
+    auto b = ParseBackend(name);
     if (!b) return fmt::format("--backend: expected osmesa, egl or both, found '{}'", name);
     if (std::find(o->backends.begin(), o->backends.end(), *b) == o->backends.end())
       o->backends.push_back(*b);
@@ -81,9 +82,7 @@ std::string ToOptions(const BenchFlags& f, bench::BenchOptions* o) {
   }
   if (!f.size.empty()) {
     int w = 0, h = 0;
-    char x = 0;
-    if (std::sscanf(f.size.c_str(), "%d%c%d", &w, &x, &h) != 3 || x != 'x' || w < 1 || h < 1 ||
-        w > 4096 || h > 4096)
+    if (!ParseSize(f.size, 4096, &w, &h))
       return fmt::format("--size: expected WxH with sides 1..4096, found '{}'", f.size);
     o->frame_width = w;
     o->frame_height = h;
@@ -148,7 +147,7 @@ void RegisterBenchCommand(CLI::App& app, CliState& state) {
     }
     std::string backends;
     for (auto b : report.options.backends)
-      backends += (backends.empty() ? "" : ",") + std::string(engine::BackendName(b));
+      backends += (backends.empty() ? "" : ",") + std::string(BackendName(b));
     fmt::print("ps1x bench {} ({} via {}; {}; {:.1f} s)\n", report.date,
                report.renderer.empty() ? "no GL" : report.renderer, backends, report.cpu,
                report.seconds);

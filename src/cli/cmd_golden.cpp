@@ -44,19 +44,19 @@ struct GoldenFlags {
 };
 
 struct Resolved {
-  std::optional<engine::EngineKind> engine;  // nullopt: the case's
-  engine::BackendKind backend = engine::BackendKind::kOsMesa;
+  std::optional<Engine> engine;  // nullopt: the case's
+  Backend backend = Backend::kOsMesa;
   std::vector<std::string> names;
 };
 
 // Checks flags; "" or a usage error line.
 std::string Resolve(const GoldenFlags& f, Resolved* out) {
   if (!f.engine.empty()) {
-    out->engine = engine::ParseEngine(f.engine);
+    out->engine = ParseEngine(f.engine);
     if (!out->engine)
       return fmt::format("--engine: expected reference, multipass or fused, found '{}'", f.engine);
   }
-  std::optional<engine::BackendKind> b = engine::ParseBackend(f.backend);
+  std::optional<Backend> b = ParseBackend(f.backend);
   if (!b) return fmt::format("--backend: expected osmesa or egl, found '{}'", f.backend);
   out->backend = *b;
   if (!f.variant.empty() &&
@@ -159,7 +159,7 @@ int CheckCommand(const GoldenFlags& f) {
     info.properties = {
         {"ps1x", PS1X_VERSION},
         {"engine", f.engine.empty() ? "per case" : f.engine},
-        {"backend", std::string(engine::BackendName(r.backend))},
+        {"backend", std::string(BackendName(r.backend))},
         {"renderer",
          session.RendererDescription().empty() ? "(no GL run)" : session.RendererDescription()},
         {"root", f.root}};
@@ -202,7 +202,7 @@ int UpdateCommand(const GoldenFlags& f) {
     std::string why;
     std::optional<golden::GoldenCase> c = golden::LoadCase(f.root, name, &why);
     std::optional<golden::CaseRender> render;
-    engine::EngineKind kind = engine::EngineKind::kReference;
+    Engine kind = Engine::kReference;
     bool input_error = false;
     if (c) {
       kind = r.engine.value_or(c->engine);
@@ -212,12 +212,11 @@ int UpdateCommand(const GoldenFlags& f) {
     if (render) {
       golden::Provenance p;
       p.ps1x_version = PS1X_VERSION;
-      p.backend = std::string(engine::BackendName(r.backend));
+      p.backend = std::string(BackendName(r.backend));
       p.renderer = session.RendererDescription();
-      p.command =
-          fmt::format("ps1x golden update {} --engine {}{}{}", name, engine::EngineName(kind),
-                      kind == engine::EngineKind::kReference ? "" : " --backend " + p.backend,
-                      f.variant.empty() ? "" : " --variant " + f.variant);
+      p.command = fmt::format("ps1x golden update {} --engine {}{}{}", name, EngineName(kind),
+                              kind == Engine::kReference ? "" : " --backend " + p.backend,
+                              f.variant.empty() ? "" : " --variant " + f.variant);
       u = golden::UpdateReferences(*c, f.variant, *render, kind, p, &why);
     }
     progress.Clear();
@@ -229,14 +228,14 @@ int UpdateCommand(const GoldenFlags& f) {
     }
     if (u->changed) ++changed;
     if (!f.json) {
-      fmt::print("{} {} ({}{})\n", u->changed ? "changed  " : "unchanged", name,
-                 engine::EngineName(kind), f.variant.empty() ? "" : ", variant " + f.variant);
+      fmt::print("{} {} ({}{})\n", u->changed ? "changed  " : "unchanged", name, EngineName(kind),
+                 f.variant.empty() ? "" : ", variant " + f.variant);
       for (const std::string& line : u->changes) fmt::print("      {}\n", line);
     }
     rows.push_back(json{{"case", name},
                         {"changed", u->changed},
                         {"changes", u->changes},
-                        {"engine", engine::EngineName(kind)},
+                        {"engine", EngineName(kind)},
                         {"ref", u->ref_dir}});
   }
   if (f.json) {

@@ -10,6 +10,7 @@
 
 #include "cli/commands.h"
 #include "common/atomic_file.h"
+#include "common/parse_number.h"
 #include "image/image_io.h"
 #include "power/chain.h"
 #include "power/fit.h"
@@ -433,8 +434,7 @@ void RegisterTexture(CLI::App* pow, CliState& state) {
       for (size_t i = 0; i < static_cast<size_t>(img->width) * img->height; ++i)
         map.n.push_back(static_cast<float>(*offset + *scale * img->pixels[i * img->channels]));
     } else {
-      if (std::sscanf(size->c_str(), "%dx%d", &map.width, &map.height) != 2 || map.width <= 0 ||
-          map.height <= 0 || map.width > 16384 || map.height > 16384) {
+      if (!ParseSize(*size, 16384, &map.width, &map.height)) {
         state.exit_code =
             UsageError(fmt::format("expected --size WxH (1..16384), found '{}'", *size));
         return;

@@ -13,6 +13,7 @@
 
 #include "cli/commands.h"
 #include "common/atomic_file.h"
+#include "common/parse_number.h"
 #include "engine/dump.h"
 #include "engine/engine.h"
 #include "image/compare.h"
@@ -69,20 +70,18 @@ int Run(const RenderFlags& f) {
   }
   if (!f.size.empty()) {
     int w = 0, h = 0;
-    char x = 0;
-    if (std::sscanf(f.size.c_str(), "%d%c%d", &w, &x, &h) != 3 || x != 'x' || w < 1 || h < 1 ||
-        w > 8192 || h > 8192)
+    if (!ParseSize(f.size, 8192, &w, &h))
       return UsageError(
           fmt::format("--size: expected WxH with each side 1..8192, found '{}'", f.size));
     scene->width = w;
     scene->height = h;
   }
   std::string engine_name = f.engine.empty() ? scene->engine : f.engine;
-  auto engine = engine::ParseEngine(engine_name);
+  auto engine = ParseEngine(engine_name);
   if (!engine)
     return UsageError(
         fmt::format("--engine: expected reference, multipass or fused, found '{}'", engine_name));
-  auto backend = engine::ParseBackend(f.backend);
+  auto backend = ParseBackend(f.backend);
   if (!backend)
     return UsageError(fmt::format("--backend: expected osmesa or egl, found '{}'", f.backend));
   if (!f.output.empty()) {
@@ -109,11 +108,7 @@ int Run(const RenderFlags& f) {
   auto render = scene::RenderScene(*scene, options, session, &diags);
   if (tty) fmt::print(stderr, "\r\033[K");
   print_diags();
-  if (!render) {
-    bool engine_failed = false;
-    for (const auto& d : diags) engine_failed |= d.code == "S120";
-    return kExitUsage;
-  }
+  if (!render) return kExitUsage;
 
   const int w = scene->width, h = scene->height;
   json objects = json::array();
@@ -169,8 +164,8 @@ int Run(const RenderFlags& f) {
       req.extra = {{"scene", f.scene},
                    {"object", job.name},
                    {"shader", job.shader_origin},
-                   {"engine", engine::EngineName(*engine)},
-                   {"backend", engine::BackendName(*backend)}};
+                   {"engine", EngineName(*engine)},
+                   {"backend", BackendName(*backend)}};
       std::string why = engine::WriteDump(dir, req, nullptr);
       if (why.empty())
         why = WriteFileAtomic((fs::path(dir) / "shader.psh").string(), job.shader_text);
@@ -211,8 +206,8 @@ int Run(const RenderFlags& f) {
   json summary{{"scene", f.scene},
                {"width", w},
                {"height", h},
-               {"engine", engine::EngineName(*engine)},
-               {"backend", engine::BackendName(*backend)},
+               {"engine", EngineName(*engine)},
+               {"backend", BackendName(*backend)},
                {"renderer", session.RendererDescription()},
                {"objects", objects},
                {"skipped_objects", skipped},
@@ -228,7 +223,7 @@ int Run(const RenderFlags& f) {
     fmt::print("{}\n", summary.dump(2));
   } else {
     fmt::print("rendered {} ({}x{}, {} objects, engine {}) in {:.0f} ms{}{}\n", f.scene, w, h,
-               render->jobs.jobs.size(), engine::EngineName(*engine), render->milliseconds,
+               render->jobs.jobs.size(), EngineName(*engine), render->milliseconds,
                f.output.empty() ? "" : " -> " + f.output,
                f.dump.empty() ? "" : "; dumps in " + f.dump);
     if (f.compare_exact)

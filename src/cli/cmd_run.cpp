@@ -1,5 +1,5 @@
 // `ps1x run SHADER.psh ...`: one shader on a full-screen quad, the input contract every engine
-// shares (issue 3; flags and defaults in cli/run_options.h, README "ps1x run").
+// shares (flags and defaults in run/run_options.h, README "ps1x run").
 // Flow: read -> Parse -> Validate (diagnostics as `ps1x check` prints them, exit 1) -> MakePlan ->
 // the engine (one dispatch table, kEngineTable) -> -o image, --dump, --trace, --json summary.
 // Exit codes: 0 ran; 1 invalid shader; 2 bad flag, unreadable input, engine not in this build.
@@ -19,7 +19,6 @@
 #include "asm/parser.h"
 #include "asm/printer.h"
 #include "cli/commands.h"
-#include "cli/run_options.h"
 #include "common/atomic_file.h"
 #include "engine/dump.h"
 #include "engine/engine.h"
@@ -28,6 +27,7 @@
 #include "image/register_dump.h"
 #include "profile/profile.h"
 #include "reference/interpreter.h"
+#include "run/run_options.h"
 #include "validate/plan.h"
 #include "validate/validate.h"
 
@@ -36,6 +36,11 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
+using run::AddRunFlags;
+using run::FillPixelInputs;
+using run::ParseRunFlags;
+using run::RunFlags;
+using run::RunOptions;
 
 // ---------------------------------------------------------------------------------------------
 // Engines: run_options.h names them; src/engine runs them (one dispatch point for run, render,
@@ -44,8 +49,8 @@ using nlohmann::json;
 std::optional<engine::RunOutput> RunEngine(const RunOptions& o, const Program& program,
                                            const Plan& plan, const Profile& profile,
                                            std::string* reason) {
-  engine::EngineKind kind = *engine::ParseEngine(EngineName(o.engine));
-  engine::Session session(*engine::ParseBackend(BackendName(o.backend)));
+  const Engine kind = o.engine;
+  engine::Session session(o.backend);
   engine::RunRequest request;
   request.program = &program;
   request.plan = &plan;
@@ -60,8 +65,7 @@ std::optional<engine::RunOutput> RunEngine(const RunOptions& o, const Program& p
     engine::RunRequest tr = request;
     tr.options.keep_stage_images = false;
     std::string ignored;
-    if (auto ref = session.Run(engine::EngineKind::kReference, tr, &ignored))
-      out->trace = ref->trace;
+    if (auto ref = session.Run(Engine::kReference, tr, &ignored)) out->trace = ref->trace;
   }
   return out;
 }
@@ -270,6 +274,44 @@ std::string TraceText(const PixelTrace& t, const Program& program, const Profile
 
 // ---------------------------------------------------------------------------------------------
 
+// The `--json` summary of a run.
+json SummaryJson(const RunOptions& o, const Program& program, const Profile& profile,
+                 const Plan& plan, const RunResult& run, const Diagnostics& warnings) {
+  json stages = json::array();
+  for (const StageResult& s : run.stages) {
+    json text_lines = json::array();
+    for (int i : s.instructions)
+      text_lines.push_back(program.instructions[static_cast<size_t>(i)].text);
+    json row{{"stage", s.stage}, {"instructions", s.instructions}, {"text", text_lines}};
+    row.update(CountsJson(s.counts));
+    stages.push_back(row);
+  }
+  int64_t killed = 0;
+  for (uint8_t k : run.killed) killed += k ? 1 : 0;
+  json warning_list = json::array();
+  for (const Diagnostic& d : warnings) warning_list.push_back(FormatDiagnostic(d));
+  json summary{
+      {"shader", o.shader},
+      {"version", VersionText(program.version)},
+      {"profile", profile.name},
+      {"grid_denominator", profile.IsFloat() ? 0 : profile.grid_denominator},
+      {"engine", EngineName(o.engine)},
+      // The GL backend matters only to the GL engines.
+      {"backend", o.engine == Engine::kReference ? json(nullptr) : json(BackendName(o.backend))},
+      {"width", run.width},
+      {"height", run.height},
+      {"size", fmt::format("{}x{}", run.width, run.height)},
+      {"stages_planned", plan.stages.size()},
+      {"stages_run", run.stages.size()},
+      {"stages", stages},
+      {"totals", CountsJson(run.totals)},
+      {"killed_pixels", killed},
+      {"output", o.output.empty() ? json(nullptr) : json(o.output)},
+      {"dump", o.dump.empty() ? json(nullptr) : json(o.dump)},
+      {"warnings", warning_list}};
+  return summary;
+}
+
 int RunCommand(const RunFlags& flags) {
   RunOptions o;
   std::string error = ParseRunFlags(flags, &o);
@@ -350,38 +392,7 @@ int RunCommand(const RunFlags& flags) {
   }
 
   if (o.json) {
-    json stages = json::array();
-    for (const StageResult& s : run.stages) {
-      json text_lines = json::array();
-      for (int i : s.instructions)
-        text_lines.push_back(program.instructions[static_cast<size_t>(i)].text);
-      json row{{"stage", s.stage}, {"instructions", s.instructions}, {"text", text_lines}};
-      row.update(CountsJson(s.counts));
-      stages.push_back(row);
-    }
-    int64_t killed = 0;
-    for (uint8_t k : run.killed) killed += k ? 1 : 0;
-    json warning_list = json::array();
-    for (const Diagnostic& d : warnings) warning_list.push_back(FormatDiagnostic(d));
-    json summary{
-        {"shader", o.shader},
-        {"version", VersionText(program.version)},
-        {"profile", profile->name},
-        {"grid_denominator", profile->IsFloat() ? 0 : profile->grid_denominator},
-        {"engine", EngineName(o.engine)},
-        // The GL backend matters only to the GL engines.
-        {"backend", o.engine == Engine::kReference ? json(nullptr) : json(BackendName(o.backend))},
-        {"width", run.width},
-        {"height", run.height},
-        {"size", fmt::format("{}x{}", run.width, run.height)},
-        {"stages_planned", plan.stages.size()},
-        {"stages_run", run.stages.size()},
-        {"stages", stages},
-        {"totals", CountsJson(run.totals)},
-        {"killed_pixels", killed},
-        {"output", o.output.empty() ? json(nullptr) : json(o.output)},
-        {"dump", o.dump.empty() ? json(nullptr) : json(o.dump)},
-        {"warnings", warning_list}};
+    json summary = SummaryJson(o, program, *profile, plan, run, warnings);
     if (out->trace) summary["trace"] = TraceJson(*out->trace, run.grid_denominator);
     fmt::print("{}\n", summary.dump(2));
     return kExitOk;

@@ -19,7 +19,6 @@ void AddUnique(std::vector<T>* list, const T& value) {
   if (std::find(list->begin(), list->end(), value) == list->end()) list->push_back(value);
 }
 
-// The index of the `phase` marker, or the instruction count.
 }  // namespace
 
 bool EmitFused(const Program& program, const Plan& plan, const Profile& profile, FusedShader* out,
@@ -125,11 +124,6 @@ bool EmitFused(const Program& program, const Plan& plan, const Profile& profile,
   fs.fragment = gl::FragmentPrelude(profile) + w.text();
   *out = std::move(fs);
   return true;
-}
-
-bool EmitFusedArithmetic(const Program& program, const Plan& plan, const Profile& profile,
-                         FusedShader* out, std::string* why) {
-  return EmitFused(program, plan, profile, out, why);
 }
 
 }  // namespace ps1x::codegen

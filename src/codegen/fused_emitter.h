@@ -40,8 +40,4 @@ struct FusedShader {
 bool EmitFused(const Program& program, const Plan& plan, const Profile& profile, FusedShader* out,
                std::string* why, const SamplerKeys* keys = nullptr);
 
-// The earlier name; the same as EmitFused.
-bool EmitFusedArithmetic(const Program& program, const Plan& plan, const Profile& profile,
-                         FusedShader* out, std::string* why);
-
 }  // namespace ps1x::codegen

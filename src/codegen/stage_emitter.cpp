@@ -121,9 +121,4 @@ bool EmitStage(const Program& program, const Stage& stage, const Profile& profil
   return true;
 }
 
-bool EmitArithmeticStage(const Program& program, const Stage& stage, const Profile& profile,
-                         StageShader* out, std::string* why) {
-  return EmitStage(program, stage, profile, out, why);
-}
-
 }  // namespace ps1x::codegen

@@ -59,8 +59,4 @@ bool EmitStage(const Program& program, const Stage& stage, const Profile& profil
 void DeclareInputs(GlslWriter* w, const StageInterface& io);
 void ReadInputs(GlslWriter* w, const StageInterface& io, const Profile& profile);
 
-// The earlier name, kept for callers of arithmetic stages; the same as EmitStage.
-bool EmitArithmeticStage(const Program& program, const Stage& stage, const Profile& profile,
-                         StageShader* out, std::string* why);
-
 }  // namespace ps1x::codegen

@@ -84,7 +84,7 @@ TEST(StageEmitter, Text_MirrorsAsmNamesAndCarriesTheLine) {
   ASSERT_TRUE(checked);
   StageShader s;
   std::string why;
-  ASSERT_TRUE(EmitArithmeticStage(checked->program, checked->plan.stages[0], p, &s, &why)) << why;
+  ASSERT_TRUE(EmitStage(checked->program, checked->plan.stages[0], p, &s, &why)) << why;
   for (const char* expect : {"// mul r0, v0, c0", "uniform sampler2D ps_v0;", "uniform vec4 ps_c0;",
                              "ps_nop_mul(h0, h1)", "ps_nround(n, 1, 1)", "#define PS_D 255",
                              "gl_FragData[1] = vec4(flags);"})
@@ -144,7 +144,7 @@ class MiniMultipass {
            std::map<int, std::vector<glm::vec4>>* written, std::vector<glm::vec4>* flags) {
     StageShader s;
     std::string why;
-    if (!EmitArithmeticStage(prog, stage, m_p, &s, &why)) {
+    if (!EmitStage(prog, stage, m_p, &s, &why)) {
       ADD_FAILURE() << why;
       return false;
     }
@@ -280,7 +280,7 @@ int64_t CompareWithReference(GlHarness& h, const char* text, const Profile& prof
   // The fused program: the whole shader in one pass, its r0 against the reference's.
   FusedShader fused;
   std::string why, log;
-  EXPECT_TRUE(EmitFusedArithmetic(checked->program, checked->plan, profile, &fused, &why)) << why;
+  EXPECT_TRUE(EmitFused(checked->program, checked->plan, profile, &fused, &why)) << why;
   const gl::GlProgram* program = h.cache->Get(gl::FullScreenVertexShader(), fused.fragment, &log);
   if (!program) {
     ADD_FAILURE() << log;
@@ -356,7 +356,7 @@ TEST(StageEmitter, EveryFixtureArithmeticStage_Compiles_DefaultAndFloatProfiles)
         if (stage.texture || !stage.live) continue;
         StageShader s;
         std::string why, log;
-        ASSERT_TRUE(EmitArithmeticStage(checked->program, stage, *p, &s, &why)) << why;
+        ASSERT_TRUE(EmitStage(checked->program, stage, *p, &s, &why)) << why;
         EXPECT_NE(h.cache->Get(gl::FullScreenVertexShader(), s.fragment, &log), nullptr) << log;
         ++stages;
       }

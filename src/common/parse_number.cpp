@@ -31,4 +31,16 @@ bool ParseInt(std::string_view text, int lo, int hi, int* out) {
   return true;
 }
 
+bool ParseSize(std::string_view text, int max_side, int* width, int* height) {
+  const size_t x = text.find('x');
+  if (x == std::string_view::npos) return false;
+  int w = 0, h = 0;
+  if (!ParseInt(text.substr(0, x), 1, max_side, &w) ||
+      !ParseInt(text.substr(x + 1), 1, max_side, &h))
+    return false;
+  *width = w;
+  *height = h;
+  return true;
+}
+
 }  // namespace ps1x

@@ -11,20 +11,13 @@
 
 #include "asm/program.h"
 #include "common/inputs.h"
+#include "common/run_kinds.h"
 #include "profile/profile.h"
 #include "reference/interpreter.h"
 #include "reference/run_result.h"
 #include "validate/plan.h"
 
 namespace ps1x::engine {
-
-enum class EngineKind { kReference, kMultipass, kFused };
-enum class BackendKind { kOsMesa, kEgl };
-
-std::string_view EngineName(EngineKind e);  // "reference", "multipass", "fused"
-std::optional<EngineKind> ParseEngine(std::string_view name);
-std::string_view BackendName(BackendKind b);  // "osmesa", "egl"
-std::optional<BackendKind> ParseBackend(std::string_view name);
 
 struct RunRequest {
   const Program* program = nullptr;
@@ -56,15 +49,16 @@ struct RunOutput {
 
 class Session {
  public:
-  explicit Session(BackendKind backend);
+  explicit Session(Backend backend);
   ~Session();
   Session(const Session&) = delete;
   Session& operator=(const Session&) = delete;
 
-  BackendKind backend() const { return m_backend; }
+  Backend backend() const { return m_backend; }
   // Runs one shader. nullopt and a one-line reason when the engine cannot run here (the GL
   // backend or an extension is missing, a stage cannot be emitted).
-  std::optional<RunOutput> Run(EngineKind engine, const RunRequest& request, std::string* reason);
+  [[nodiscard]] std::optional<RunOutput> Run(Engine engine, const RunRequest& request,
+                                             std::string* reason);
   // "Mesa 22.3.6 llvmpipe (LLVM 15, 256 bits)": what rendered, for provenance; empty before
   // the first GL run.
   std::string RendererDescription() const;
@@ -72,7 +66,7 @@ class Session {
   struct Impl;  // the GL state, defined where the GL engines are
 
  private:
-  BackendKind m_backend;
+  Backend m_backend;
   std::unique_ptr<Impl> m_impl;
 };
 

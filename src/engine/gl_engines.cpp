@@ -334,7 +334,7 @@ void Finish(const CpuInputs& in, const std::vector<glm::vec4>& r0,
 
 }  // namespace
 
-GlEngines::GlEngines(BackendKind backend) : m_backend(backend) {}
+GlEngines::GlEngines(Backend backend) : m_backend(backend) {}
 GlEngines::~GlEngines() {
   if (m_state) {
     // Textures and programs belong to the context: release them first.
@@ -350,14 +350,12 @@ std::string GlEngines::RendererDescription() const {
   return m_state->context->info().renderer + " " + m_state->context->info().version;
 }
 
-std::optional<RunOutput> GlEngines::Run(EngineKind engine, const ExecutionPlan& x,
+std::optional<RunOutput> GlEngines::Run(Engine engine, const ExecutionPlan& x,
                                         std::string* reason) {
   const RunRequest r{&x.program, &x.plan, x.profile, x.inputs, x.requested};
   if (!m_state) {
     auto state = std::make_unique<State>();
-    const gl::Backend backend =
-        m_backend == BackendKind::kEgl ? gl::Backend::kEgl : gl::Backend::kOsMesa;
-    state->context = gl::CreateContext(backend, reason);
+    state->context = gl::CreateContext(m_backend, reason);
     if (!state->context) return std::nullopt;
     state->cache = std::make_unique<gl::ProgramCache>(*state->context);
     state->runner = std::make_unique<gl::PassRunner>(*state->context, state->cache.get());
@@ -424,7 +422,7 @@ std::optional<RunOutput> GlEngines::Run(EngineKind engine, const ExecutionPlan& 
     return p;
   };
 
-  if (engine == EngineKind::kFused) {
+  if (engine == Engine::kFused) {
     codegen::FusedShader fused;
     if (!codegen::EmitFused(program, plan, profile, &fused, reason, &keys)) return std::nullopt;
     const gl::GlProgram* p = program_for(fused.fragment, "fused program");

@@ -18,21 +18,22 @@ namespace ps1x::engine {
 
 class GlEngines {
  public:
-  explicit GlEngines(BackendKind backend);
+  explicit GlEngines(Backend backend);
   ~GlEngines();
   GlEngines(const GlEngines&) = delete;
   GlEngines& operator=(const GlEngines&) = delete;
 
   // The context is created on the first call (the session's backend); nullopt and a reason
   // naming what is missing when it cannot be.
-  std::optional<RunOutput> Run(EngineKind engine, const ExecutionPlan& plan, std::string* reason);
+  [[nodiscard]] std::optional<RunOutput> Run(Engine engine, const ExecutionPlan& plan,
+                                             std::string* reason);
   // GL_RENDERER and GL_VERSION; empty before the first run.
   std::string RendererDescription() const;
 
   struct State;
 
  private:
-  BackendKind m_backend;
+  Backend m_backend;
   std::unique_ptr<State> m_state;
 };
 

@@ -39,9 +39,9 @@ std::optional<Checked> Check(const std::string& text, const Profile* profile) {
 }
 
 // PS1X_TEST_BACKEND=egl runs the same tests on EGL (tests/gl/CMakeLists.txt variants).
-BackendKind TestBackend() {
+Backend TestBackend() {
   const char* env = std::getenv("PS1X_TEST_BACKEND");
-  return env ? ParseBackend(env).value_or(BackendKind::kOsMesa) : BackendKind::kOsMesa;
+  return env ? ParseBackend(env).value_or(Backend::kOsMesa) : Backend::kOsMesa;
 }
 
 std::string ReadText(const std::filesystem::path& p) {
@@ -183,13 +183,13 @@ bool Differential(Session* session, const Checked& c, const Profile& profile, un
   const ShaderInputs in = MakeInputs(c.program, seed);
   RunRequest request{&c.program, &c.plan, &profile, &in, {}};
   std::string reason;
-  auto ref = session->Run(EngineKind::kReference, request, &reason);
+  auto ref = session->Run(Engine::kReference, request, &reason);
   if (!ref) {
     ADD_FAILURE() << "reference: " << reason;
     return false;
   }
   int bad = 0;
-  for (EngineKind kind : {EngineKind::kMultipass, EngineKind::kFused}) {
+  for (Engine kind : {Engine::kMultipass, Engine::kFused}) {
     const std::string name(EngineName(kind));
     auto gl = session->Run(kind, request, &reason);
     if (!gl) {
@@ -214,7 +214,7 @@ bool Differential(Session* session, const Checked& c, const Profile& profile, un
     EXPECT_EQ(g.totals.clipped, e.totals.clipped) << name;
     EXPECT_EQ(g.totals.saturated, e.totals.saturated) << name;
     bad += g.totals.clipped != e.totals.clipped || g.totals.saturated != e.totals.saturated;
-    if (kind != EngineKind::kMultipass) continue;
+    if (kind != Engine::kMultipass) continue;
     EXPECT_EQ(g.stages.size(), e.stages.size());
     if (g.stages.size() != e.stages.size()) return false;
     for (size_t s = 0; s < e.stages.size(); ++s) {
@@ -477,7 +477,7 @@ TEST(GlEngines, RandomValidPrograms_MultipassFusedReferenceIdentical) {
 // ---- Determinism across backends: the same run on OSMesa and on EGL (surfaceless Mesa here)
 // gives identical bytes (integer-count arithmetic, design.md pitfall 3).
 TEST(GlEngines, OsMesaAndEgl_IdenticalBytes) {
-  Session osmesa(BackendKind::kOsMesa), egl(BackendKind::kEgl);
+  Session osmesa(Backend::kOsMesa), egl(Backend::kEgl);
   int compared = 0;
   for (const char* name : {"ps11_texm3x3spec.psh", "ps13_texm3x2depth.psh", "ps14_projected.psh",
                            "ps11_texbem.psh", "ps12_texreg2rgb.psh", "pow_m8.psh"}) {
@@ -492,7 +492,7 @@ TEST(GlEngines, OsMesaAndEgl_IdenticalBytes) {
       SCOPED_TRACE(std::string(name) + " under " + profile->name);
       const ShaderInputs in = MakeInputs(checked->program, 5);
       RunRequest request{&checked->program, &checked->plan, profile, &in, {}};
-      for (EngineKind kind : {EngineKind::kMultipass, EngineKind::kFused}) {
+      for (Engine kind : {Engine::kMultipass, Engine::kFused}) {
         std::string why_a, why_b;
         auto a = osmesa.Run(kind, request, &why_a);
         auto b = egl.Run(kind, request, &why_b);
@@ -533,7 +533,7 @@ TEST(GlEngines, AlphaReadAfterPhase_WarnsX001OnEveryEngine_AndReadsZero) {
   ASSERT_TRUE(checked);
   const ShaderInputs in = MakeInputs(checked->program, 3);
   RunRequest request{&checked->program, &checked->plan, &profile, &in, {}};
-  for (EngineKind kind : {EngineKind::kReference, EngineKind::kMultipass, EngineKind::kFused}) {
+  for (Engine kind : {Engine::kReference, Engine::kMultipass, Engine::kFused}) {
     std::string why;
     auto out = session.Run(kind, request, &why);
     ASSERT_TRUE(out) << why;
@@ -560,18 +560,18 @@ TEST(GlEngines, ProgramCache_IdenticalStagesCompileOnce_SecondRunCompilesNothing
   const ShaderInputs in = MakeInputs(checked->program, 9);
   RunRequest request{&checked->program, &checked->plan, &profile, &in, {}};
   std::string why;
-  auto cold = session.Run(EngineKind::kMultipass, request, &why);
+  auto cold = session.Run(Engine::kMultipass, request, &why);
   ASSERT_TRUE(cold) << why;
   EXPECT_EQ(cold->result.stages.size(), 5u);
   EXPECT_EQ(cold->programs_compiled, 3) << "tex, mad, and one mul_x4 for three stages";
-  auto warm = session.Run(EngineKind::kMultipass, request, &why);
+  auto warm = session.Run(Engine::kMultipass, request, &why);
   ASSERT_TRUE(warm) << why;
   EXPECT_EQ(warm->programs_compiled, 0);
   EXPECT_EQ(warm->compile_milliseconds, 0.0);
-  auto fused_cold = session.Run(EngineKind::kFused, request, &why);
+  auto fused_cold = session.Run(Engine::kFused, request, &why);
   ASSERT_TRUE(fused_cold) << why;
   EXPECT_EQ(fused_cold->programs_compiled, 1);
-  auto fused_warm = session.Run(EngineKind::kFused, request, &why);
+  auto fused_warm = session.Run(Engine::kFused, request, &why);
   ASSERT_TRUE(fused_warm) << why;
   EXPECT_EQ(fused_warm->programs_compiled, 0);
   std::printf("cold multipass %.1f ms (%.1f compiling), warm %.1f ms; fused cold %.1f, warm %.1f\n",

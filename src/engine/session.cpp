@@ -8,32 +8,31 @@ namespace ps1x::engine {
 // GL state of a session: the context (made on the first GL run, for the session's backend), its
 // program cache and textures (engine/gl_engines.h).
 struct Session::Impl {
-  explicit Impl(BackendKind backend) : gl(backend) {}
+  explicit Impl(Backend backend) : gl(backend) {}
   GlEngines gl;
 };
 
-Session::Session(BackendKind backend)
-    : m_backend(backend), m_impl(std::make_unique<Impl>(backend)) {}
+Session::Session(Backend backend) : m_backend(backend), m_impl(std::make_unique<Impl>(backend)) {}
 Session::~Session() = default;
 
 std::string Session::RendererDescription() const {
   return m_impl->gl.RendererDescription();
 }
 
-std::optional<RunOutput> Session::Run(EngineKind engine, const RunRequest& r, std::string* reason) {
+std::optional<RunOutput> Session::Run(Engine engine, const RunRequest& r, std::string* reason) {
   auto start = std::chrono::steady_clock::now();
   RunOutput out;
   const ExecutionPlan plan = Resolve(*r.program, *r.plan, *r.profile, *r.inputs, r.options);
   switch (engine) {
-    case EngineKind::kReference: {
+    case Engine::kReference: {
       ReferenceOutput ref = RunReference(plan);
       out.result = std::move(ref.result);
       out.trace = std::move(ref.trace);
       out.diagnostics = std::move(ref.diagnostics);
       break;
     }
-    case EngineKind::kMultipass:
-    case EngineKind::kFused: {
+    case Engine::kMultipass:
+    case Engine::kFused: {
       std::optional<RunOutput> gl = m_impl->gl.Run(engine, plan, reason);
       if (!gl) return std::nullopt;
       out = std::move(*gl);

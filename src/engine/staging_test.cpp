@@ -61,8 +61,8 @@ class Staging : public ::testing::Test {
     }
     RunRequest request{&m_program, &m_plan, &m_profile, &m_in, {}};
     std::string why;
-    auto gl = m_session.Run(EngineKind::kMultipass, request, &why);
-    auto ref = m_session.Run(EngineKind::kReference, request, &why);
+    auto gl = m_session.Run(Engine::kMultipass, request, &why);
+    auto ref = m_session.Run(Engine::kReference, request, &why);
     ChainRun out;
     if (!gl || !ref) {
       ADD_FAILURE() << why;
@@ -83,10 +83,9 @@ class Staging : public ::testing::Test {
   Plan m_plan;
   ShaderInputs m_in;
   // PS1X_TEST_BACKEND=egl runs it on EGL (tests/gl/CMakeLists.txt variants).
-  Session m_session{
-      std::getenv("PS1X_TEST_BACKEND")
-          ? ParseBackend(std::getenv("PS1X_TEST_BACKEND")).value_or(BackendKind::kOsMesa)
-          : BackendKind::kOsMesa};
+  Session m_session{std::getenv("PS1X_TEST_BACKEND")
+                        ? ParseBackend(std::getenv("PS1X_TEST_BACKEND")).value_or(Backend::kOsMesa)
+                        : Backend::kOsMesa};
 };
 
 TEST_F(Staging, PowM8AllX4_NoClippingAtAnyStage_ForNUpToMaxN) {

@@ -16,6 +16,7 @@ constexpr int kMaxPairsPerPass = 8;  // "8 instruction pairs per pass" (10)
 
 // --- ps.1.4 -> ATI_fs tables (ps1x-reference.md 10) -------------------------------------------
 
+// One row per instruction: the ps.1.4 opcode, its ATI_fs operation, the GL enum and its name.
 struct OpRow {
   Opcode op;
   AtiOp ati;
@@ -23,18 +24,20 @@ struct OpRow {
   // cnd d, s0, s1, s2 = CND_ATI(s1, s2, s0) ((a3 > 0.5) ? a1 : a2) and cmp likewise with CND0
   // ((a3 >= 0) ? a1 : a2); lrp d, f, a, b = LERP_ATI(f, a, b) (a1 a2 + (1 - a1) a3).
   std::array<int, 3> order;
+  GLenum gl;
+  const char* name;
 };
 constexpr OpRow kOps[] = {
-    {Opcode::kAdd, AtiOp::kAdd, {0, 1, 2}},   // ADD_ATI
-    {Opcode::kSub, AtiOp::kSub, {0, 1, 2}},   // SUB_ATI
-    {Opcode::kMul, AtiOp::kMul, {0, 1, 2}},   // MUL_ATI
-    {Opcode::kMad, AtiOp::kMad, {0, 1, 2}},   // MAD_ATI: a1 a2 + a3
-    {Opcode::kLrp, AtiOp::kLerp, {0, 1, 2}},  // LERP_ATI: blend factor first
-    {Opcode::kMov, AtiOp::kMov, {0, 1, 2}},   // MOV_ATI
-    {Opcode::kCnd, AtiOp::kCnd, {1, 2, 0}},   // CND_ATI: condition is the last argument
-    {Opcode::kCmp, AtiOp::kCnd0, {1, 2, 0}},  // CND0_ATI: condition is the last argument
-    {Opcode::kDp3, AtiOp::kDot3, {0, 1, 2}},  // DOT3_ATI
-    {Opcode::kDp4, AtiOp::kDot4, {0, 1, 2}},  // DOT4_ATI
+    {Opcode::kAdd, AtiOp::kAdd, {0, 1, 2}, GL_ADD_ATI, "GL_ADD_ATI"},
+    {Opcode::kSub, AtiOp::kSub, {0, 1, 2}, GL_SUB_ATI, "GL_SUB_ATI"},
+    {Opcode::kMul, AtiOp::kMul, {0, 1, 2}, GL_MUL_ATI, "GL_MUL_ATI"},
+    {Opcode::kMad, AtiOp::kMad, {0, 1, 2}, GL_MAD_ATI, "GL_MAD_ATI"},     // a1 a2 + a3
+    {Opcode::kLrp, AtiOp::kLerp, {0, 1, 2}, GL_LERP_ATI, "GL_LERP_ATI"},  // factor first
+    {Opcode::kMov, AtiOp::kMov, {0, 1, 2}, GL_MOV_ATI, "GL_MOV_ATI"},
+    {Opcode::kCnd, AtiOp::kCnd, {1, 2, 0}, GL_CND_ATI, "GL_CND_ATI"},     // condition last
+    {Opcode::kCmp, AtiOp::kCnd0, {1, 2, 0}, GL_CND0_ATI, "GL_CND0_ATI"},  // condition last
+    {Opcode::kDp3, AtiOp::kDot3, {0, 1, 2}, GL_DOT3_ATI, "GL_DOT3_ATI"},
+    {Opcode::kDp4, AtiOp::kDot4, {0, 1, 2}, GL_DOT4_ATI, "GL_DOT4_ATI"},
 };
 
 const OpRow* FindOp(Opcode op) {
@@ -42,6 +45,26 @@ const OpRow* FindOp(Opcode op) {
     if (row.op == op) return &row;
   return nullptr;
 }
+const OpRow& RowOf(AtiOp op) {
+  for (const auto& row : kOps)
+    if (row.ati == op) return row;
+  return kOps[5];  // MOV
+}
+
+// argRep and the coordinate swizzles: {value, GL enum, name}, indexed by the enum.
+struct EnumRow {
+  GLenum gl;
+  const char* name;
+};
+constexpr EnumRow kReps[] = {{GL_NONE, "GL_NONE"},
+                             {GL_RED, "GL_RED"},
+                             {GL_GREEN, "GL_GREEN"},
+                             {GL_BLUE, "GL_BLUE"},
+                             {GL_ALPHA, "GL_ALPHA"}};
+constexpr EnumRow kSwizzles[] = {{GL_SWIZZLE_STR_ATI, "GL_SWIZZLE_STR_ATI"},
+                                 {GL_SWIZZLE_STQ_ATI, "GL_SWIZZLE_STQ_ATI"},
+                                 {GL_SWIZZLE_STR_DR_ATI, "GL_SWIZZLE_STR_DR_ATI"},
+                                 {GL_SWIZZLE_STQ_DQ_ATI, "GL_SWIZZLE_STQ_DQ_ATI"}};
 
 AtiRep RepOf(Selector s) {
   switch (s) {
@@ -367,9 +390,7 @@ struct Translator {
       out.constants[static_cast<size_t>(i)] = c;
     }
     // Split into phases (2.5): instructions before `phase` are pass 1.
-    size_t marker = program.instructions.size();
-    for (size_t i = 0; i < program.instructions.size(); ++i)
-      if (program.instructions[i].op == Opcode::kPhase) marker = i;
+    const size_t marker = PhaseBoundary(program);
     const bool two = marker < program.instructions.size();
     out.passes = two ? 2 : 1;
     std::array<bool, kMaxTemps> written_in_1{};
@@ -474,13 +495,6 @@ struct Translator {
 
 // --- names, for AtifsText (GL spelling) --------------------------------------------------------
 
-constexpr const char* kOpNames[] = {"GL_MOV_ATI",  "GL_ADD_ATI",  "GL_SUB_ATI", "GL_MUL_ATI",
-                                    "GL_MAD_ATI",  "GL_LERP_ATI", "GL_CND_ATI", "GL_CND0_ATI",
-                                    "GL_DOT3_ATI", "GL_DOT4_ATI"};
-constexpr const char* kRepNames[] = {"GL_NONE", "GL_RED", "GL_GREEN", "GL_BLUE", "GL_ALPHA"};
-constexpr const char* kSwizzleNames[] = {"GL_SWIZZLE_STR_ATI", "GL_SWIZZLE_STQ_ATI",
-                                         "GL_SWIZZLE_STR_DR_ATI", "GL_SWIZZLE_STQ_DQ_ATI"};
-
 std::string ArgName(const AtiArg& a) {
   switch (a.kind) {
     case AtiSourceKind::kReg: return fmt::format("GL_REG_{}_ATI", a.index);
@@ -523,91 +537,15 @@ std::string DstModName(int shift, bool sat) {
   return s.empty() ? "GL_NONE" : s;
 }
 
-// --- the GL side: AtiCall -> GL enums ----------------------------------------------------------
+}  // namespace
 
-constexpr GLenum kGlOps[] = {GL_MOV_ATI,  GL_ADD_ATI, GL_SUB_ATI,  GL_MUL_ATI,  GL_MAD_ATI,
-                             GL_LERP_ATI, GL_CND_ATI, GL_CND0_ATI, GL_DOT3_ATI, GL_DOT4_ATI};
-constexpr GLenum kGlReps[] = {GL_NONE, GL_RED, GL_GREEN, GL_BLUE, GL_ALPHA};
-constexpr GLenum kGlSwizzles[] = {GL_SWIZZLE_STR_ATI, GL_SWIZZLE_STQ_ATI, GL_SWIZZLE_STR_DR_ATI,
-                                  GL_SWIZZLE_STQ_DQ_ATI};
-
-GLuint GlArg(const AtiArg& a) {
-  switch (a.kind) {
-    case AtiSourceKind::kReg: return GL_REG_0_ATI + static_cast<GLuint>(a.index);
-    case AtiSourceKind::kConst: return GL_CON_0_ATI + static_cast<GLuint>(a.index);
-    case AtiSourceKind::kPrimaryColor: return GL_PRIMARY_COLOR;  // = PRIMARY_COLOR_ARB
-    case AtiSourceKind::kSecondaryColor: return GL_SECONDARY_INTERPOLATOR_ATI;
-    case AtiSourceKind::kZero: return GL_ZERO;
-    case AtiSourceKind::kOne: return GL_ONE;
-  }
-  return GL_ZERO;
-}
-
-GLuint GlMods(uint8_t mods) {
-  constexpr std::pair<uint8_t, GLuint> kRows[] = {{kAtiComp, GL_COMP_BIT_ATI},
-                                                  {kAtiBias, GL_BIAS_BIT_ATI},
-                                                  {kAtiX2, GL_2X_BIT_ATI},
-                                                  {kAtiNegate, GL_NEGATE_BIT_ATI}};
-  GLuint out = 0;
-  for (const auto& [bit, gl] : kRows)
-    if (mods & bit) out |= gl;
-  return out;
-}
-
-GLuint GlDstMod(int shift, bool sat) {
-  constexpr GLuint kShift[] = {GL_EIGHTH_BIT_ATI, GL_QUARTER_BIT_ATI, GL_HALF_BIT_ATI, GL_NONE,
-                               GL_2X_BIT_ATI,     GL_4X_BIT_ATI,      GL_8X_BIT_ATI};
-  return kShift[std::clamp(shift, -3, 3) + 3] | (sat ? GL_SATURATE_BIT_ATI : 0u);
-}
-
-GLuint GlCoord(const AtiCall& c) {
-  return c.coord_kind == AtiCoordKind::kReg ? GL_REG_0_ATI + static_cast<GLuint>(c.coord_index)
-                                            : GL_TEXTURE0 + static_cast<GLuint>(c.coord_index);
-}
-
-void Replay(const GladGLContext& gl, const AtiCall& c) {
-  const GLuint dst = GL_REG_0_ATI + static_cast<GLuint>(c.dst);
-  std::array<GLuint, 9> a{};  // (arg, rep, mod) x 3
-  for (size_t i = 0; i < c.args.size() && i < 3; ++i) {
-    a[3 * i] = GlArg(c.args[i]);
-    a[3 * i + 1] = kGlReps[static_cast<int>(c.args[i].rep)];
-    a[3 * i + 2] = GlMods(c.args[i].mods);
-  }
-  const GLenum op = kGlOps[static_cast<int>(c.op)];
-  const GLuint mod = GlDstMod(c.shift, c.saturate);
-  const GLuint mask = c.dst_mask ? c.dst_mask : GL_NONE;  // kMaskR/G/B = RED/GREEN/BLUE_BIT_ATI
-  switch (c.kind) {
-    case AtiCallKind::kPassTexCoord:
-      gl.PassTexCoordATI(dst, GlCoord(c), kGlSwizzles[static_cast<int>(c.swizzle)]);
-      break;
-    case AtiCallKind::kSampleMap:
-      gl.SampleMapATI(dst, GlCoord(c), kGlSwizzles[static_cast<int>(c.swizzle)]);
-      break;
-    case AtiCallKind::kColorOp:
-      if (c.args.size() == 1) gl.ColorFragmentOp1ATI(op, dst, mask, mod, a[0], a[1], a[2]);
-      if (c.args.size() == 2)
-        gl.ColorFragmentOp2ATI(op, dst, mask, mod, a[0], a[1], a[2], a[3], a[4], a[5]);
-      if (c.args.size() == 3)
-        gl.ColorFragmentOp3ATI(op, dst, mask, mod, a[0], a[1], a[2], a[3], a[4], a[5], a[6], a[7],
-                               a[8]);
-      break;
-    case AtiCallKind::kAlphaOp:
-      if (c.args.size() == 1) gl.AlphaFragmentOp1ATI(op, dst, mod, a[0], a[1], a[2]);
-      if (c.args.size() == 2)
-        gl.AlphaFragmentOp2ATI(op, dst, mod, a[0], a[1], a[2], a[3], a[4], a[5]);
-      if (c.args.size() == 3)
-        gl.AlphaFragmentOp3ATI(op, dst, mod, a[0], a[1], a[2], a[3], a[4], a[5], a[6], a[7], a[8]);
-      break;
-  }
-}
-
-std::string CallText(const AtiCall& c) {
+std::string AtifsCallText(const AtiCall& c) {
   const std::string dst = fmt::format("GL_REG_{}_ATI", c.dst);
   std::string args;
   for (const AtiArg& a : c.args)
-    args += fmt::format(", {}, {}, {}", ArgName(a), kRepNames[static_cast<int>(a.rep)],
+    args += fmt::format(", {}, {}, {}", ArgName(a), kReps[static_cast<int>(a.rep)].name,
                         ModName(a.mods));
-  const char* op = kOpNames[static_cast<int>(c.op)];
+  const char* op = RowOf(c.op).name;
   switch (c.kind) {
     case AtiCallKind::kPassTexCoord:
     case AtiCallKind::kSampleMap:
@@ -616,7 +554,7 @@ std::string CallText(const AtiCall& c) {
           dst,
           c.coord_kind == AtiCoordKind::kReg ? fmt::format("GL_REG_{}_ATI", c.coord_index)
                                              : fmt::format("GL_TEXTURE{}_ARB", c.coord_index),
-          kSwizzleNames[static_cast<int>(c.swizzle)]);
+          kSwizzles[static_cast<int>(c.swizzle)].name);
     case AtiCallKind::kColorOp:
       return fmt::format("ColorFragmentOp{}ATI({}, {}, {}, {}{})", c.args.size(), op, dst,
                          MaskName(c.dst_mask), DstModName(c.shift, c.saturate), args);
@@ -626,8 +564,6 @@ std::string CallText(const AtiCall& c) {
   }
   return "?";
 }
-
-}  // namespace
 
 std::array<glm::vec4, kMaxConstants> EffectiveConstants(const ExecutionPlan& plan) {
   std::array<glm::vec4, kMaxConstants> c = plan.constant_reals;
@@ -655,198 +591,18 @@ std::string AtifsText(const AtifsProgram& program) {
     s += fmt::format("SetFragmentShaderConstantATI(GL_CON_{}_ATI, {{{}, {}, {}, {}}})\n", i, c.x,
                      c.y, c.z, c.w);
   }
-  for (const AtiCall& c : program.calls) s += CallText(c) + "\n";
+  for (const AtiCall& c : program.calls) s += AtifsCallText(c) + "\n";
   return s;
 }
 
-// --- renderer -----------------------------------------------------------------------------------
-
-std::unique_ptr<AtifsRenderer> AtifsRenderer::Create(const GlContext& ctx, std::string* reason) {
-  if (!ctx.HasExtension("GL_ATI_fragment_shader")) {
-    *reason = fmt::format("{} ({}): GL_ATI_fragment_shader is not exposed", ctx.info().platform,
-                          ctx.info().renderer);
-    return nullptr;
-  }
-  const GladGLContext& gl = ctx.gl();
-  // design.md pitfall 1: libOSMesa does not export these; they must come from the backend's
-  // GetProcAddress (glad), or the calls would silently reach a dispatcher that does nothing.
-  const std::pair<const char*, const void*> kEntryPoints[] = {
-      {"glGenFragmentShadersATI", reinterpret_cast<const void*>(gl.GenFragmentShadersATI)},
-      {"glBindFragmentShaderATI", reinterpret_cast<const void*>(gl.BindFragmentShaderATI)},
-      {"glDeleteFragmentShaderATI", reinterpret_cast<const void*>(gl.DeleteFragmentShaderATI)},
-      {"glBeginFragmentShaderATI", reinterpret_cast<const void*>(gl.BeginFragmentShaderATI)},
-      {"glEndFragmentShaderATI", reinterpret_cast<const void*>(gl.EndFragmentShaderATI)},
-      {"glPassTexCoordATI", reinterpret_cast<const void*>(gl.PassTexCoordATI)},
-      {"glSampleMapATI", reinterpret_cast<const void*>(gl.SampleMapATI)},
-      {"glColorFragmentOp1ATI", reinterpret_cast<const void*>(gl.ColorFragmentOp1ATI)},
-      {"glColorFragmentOp2ATI", reinterpret_cast<const void*>(gl.ColorFragmentOp2ATI)},
-      {"glColorFragmentOp3ATI", reinterpret_cast<const void*>(gl.ColorFragmentOp3ATI)},
-      {"glAlphaFragmentOp1ATI", reinterpret_cast<const void*>(gl.AlphaFragmentOp1ATI)},
-      {"glAlphaFragmentOp2ATI", reinterpret_cast<const void*>(gl.AlphaFragmentOp2ATI)},
-      {"glAlphaFragmentOp3ATI", reinterpret_cast<const void*>(gl.AlphaFragmentOp3ATI)},
-      {"glSetFragmentShaderConstantATI",
-       reinterpret_cast<const void*>(gl.SetFragmentShaderConstantATI)},
-      {"glSecondaryColor3f", reinterpret_cast<const void*>(gl.SecondaryColor3f)},
-      {"glMultiTexCoord4f", reinterpret_cast<const void*>(gl.MultiTexCoord4f)},
-      {"glGenFramebuffers", reinterpret_cast<const void*>(gl.GenFramebuffers)},
-  };
-  for (const auto& [name, fn] : kEntryPoints) {
-    if (!fn) {
-      *reason = fmt::format("{}: {} was not loaded through the context's GetProcAddress",
-                            ctx.info().platform, name);
-      return nullptr;
-    }
-  }
-  std::unique_ptr<AtifsRenderer> r(new AtifsRenderer(ctx));
-  gl.GenFramebuffers(1, &r->m_fbo);
-  return r;
+GLenum AtiOpGlEnum(AtiOp op) {
+  return RowOf(op).gl;
 }
-
-AtifsRenderer::~AtifsRenderer() {
-  if (m_fbo) m_gl->DeleteFramebuffers(1, &m_fbo);
+GLenum AtiRepGlEnum(AtiRep rep) {
+  return kReps[static_cast<int>(rep)].gl;
 }
-
-bool AtifsRenderer::Render(const AtifsProgram* program, const ExecutionPlan& plan,
-                           std::vector<glm::vec4>* r0, std::string* reason, AtiTexels texels) {
-  const GladGLContext& gl = *m_gl;
-  const ShaderInputs& inputs = *plan.inputs;
-  const PixelInputs& px = inputs.pixels;
-  const int w = plan.width, h = plan.height;
-  while (gl.GetError() != GL_NO_ERROR) {
-  }
-  // The target: RGBA32F, written unclamped (the context turns colour clamping off, design.md
-  // pitfall 5).
-  GLuint target = 0;
-  gl.GenTextures(1, &target);
-  gl.BindTexture(GL_TEXTURE_2D, target);
-  gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-  gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-  gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, 0);
-  gl.TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F_ARB, w, h, 0, GL_RGBA, GL_FLOAT, nullptr);
-  gl.BindFramebuffer(GL_FRAMEBUFFER, m_fbo);
-  gl.FramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, target, 0);
-  std::vector<GLuint> textures;
-  GLuint shader = 0;
-  auto cleanup = [&]() {
-    if (program) gl.Disable(GL_FRAGMENT_SHADER_ATI);
-    for (size_t i = 0; program && i < program->samplers.size(); ++i) {
-      gl.ActiveTexture(GL_TEXTURE0 + static_cast<GLenum>(program->samplers[i]));
-      gl.Disable(GL_TEXTURE_2D);
-      gl.BindTexture(GL_TEXTURE_2D, 0);
-    }
-    gl.ActiveTexture(GL_TEXTURE0);
-    if (!textures.empty())
-      gl.DeleteTextures(static_cast<GLsizei>(textures.size()), textures.data());
-    if (shader) {
-      gl.BindFragmentShaderATI(0);
-      gl.DeleteFragmentShaderATI(shader);
-    }
-    gl.BindFramebuffer(GL_FRAMEBUFFER, 0);
-    gl.DeleteTextures(1, &target);
-  };
-  auto fail = [&](const std::string& why) {
-    *reason = why;
-    cleanup();
-    return false;
-  };
-  if (gl.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
-    return fail(fmt::format("RGBA32F target {}x{} is not framebuffer-complete", w, h));
-  gl.Viewport(0, 0, w, h);
-  gl.ClearColor(px.background.x, px.background.y, px.background.z, px.background.w);
-  gl.Clear(GL_COLOR_BUFFER_BIT);
-  gl.UseProgram(0);  // a bound GLSL program would take precedence over ATI_fs
-  gl.MatrixMode(GL_PROJECTION);
-  gl.LoadIdentity();
-  gl.MatrixMode(GL_MODELVIEW);
-  gl.LoadIdentity();
-
-  if (program) {
-    // Textures: ordinary RGBA8 textures on the units SampleMapATI names (its dst register).
-    for (int unit : program->samplers) {
-      const StageBinding& b = inputs.stages[static_cast<size_t>(unit)];
-      std::vector<uint8_t> black = {0, 0, 0, 255};  // an unbound stage samples (0,0,0,1) (2.4)
-      const bool bound = plan.stages[static_cast<size_t>(unit)].sampleable;
-      if (bound && (b.texture.type != TextureType::k2D || b.texture.format != TexelFormat::kRgba8))
-        return fail(fmt::format("stage {}: only 2D rgba8 textures are bound for ATI_fs", unit));
-      GLuint tex = 0;
-      gl.GenTextures(1, &tex);
-      textures.push_back(tex);
-      gl.ActiveTexture(GL_TEXTURE0 + static_cast<GLenum>(unit));
-      gl.BindTexture(GL_TEXTURE_2D, tex);
-      const GLint filter = bound && b.sampler.filter == Filter::kLinear ? GL_LINEAR : GL_NEAREST;
-      const GLint wrap = bound && b.sampler.wrap == Wrap::kClamp ? GL_CLAMP_TO_EDGE : GL_REPEAT;
-      gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, filter);
-      gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, filter);
-      gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, wrap);
-      gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, wrap);
-      gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, 0);
-      // Row 0 of the texels is texture row 0 (t = 0), as the reference's v = 0 is its top row.
-      const std::vector<uint8_t>& bytes = bound ? b.texture.texels : black;
-      const int tw = bound ? b.texture.width : 1, th = bound ? b.texture.height : 1;
-      if (texels == AtiTexels::kExactFloat) {
-        std::vector<float> values(bytes.size());
-        for (size_t k = 0; k < bytes.size(); ++k)
-          values[k] = static_cast<float>(bytes[k]) / 255.0f;  // fixed_point TexelValue
-        gl.TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F_ARB, tw, th, 0, GL_RGBA, GL_FLOAT,
-                      values.data());
-      } else {
-        gl.TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, tw, th, 0, GL_RGBA, GL_UNSIGNED_BYTE,
-                      bytes.data());
-      }
-      gl.Enable(GL_TEXTURE_2D);
-    }
-    gl.ActiveTexture(GL_TEXTURE0);
-    // Constants as global state (set outside Begin/End), so Mesa reads them as uniforms and
-    // does not fold them into the arithmetic.
-    for (int i = 0; i < kMaxConstants; ++i)
-      gl.SetFragmentShaderConstantATI(GL_CON_0_ATI + static_cast<GLuint>(i),
-                                      &program->constants[static_cast<size_t>(i)].x);
-    shader = gl.GenFragmentShadersATI(1);
-    gl.BindFragmentShaderATI(shader);
-    gl.BeginFragmentShaderATI();
-    for (size_t i = 0; i < program->calls.size(); ++i) {
-      Replay(gl, program->calls[i]);
-      if (GLenum err = gl.GetError(); err != GL_NO_ERROR) {
-        gl.EndFragmentShaderATI();
-        return fail(fmt::format("ATI_fs call {} {}: GL error 0x{:04x}", i,
-                                CallText(program->calls[i]), err));
-      }
-    }
-    gl.EndFragmentShaderATI();
-    if (GLenum err = gl.GetError(); err != GL_NO_ERROR)
-      return fail(fmt::format("glEndFragmentShaderATI: GL error 0x{:04x}", err));
-    gl.Enable(GL_FRAGMENT_SHADER_ATI);
-  }
-
-  // One point per pixel, at its centre, carrying that pixel's inputs: ATI_fs uses
-  // fixed-function vertex processing, so inputs are per-vertex colours and texture coordinates,
-  // and a 1-pixel point makes them exact instead of interpolated.
-  gl.PointSize(1.0f);
-  gl.Begin(GL_POINTS);
-  for (int y = 0; y < h; ++y) {
-    for (int x = 0; x < w; ++x) {
-      const size_t idx = static_cast<size_t>(y) * static_cast<size_t>(w) + static_cast<size_t>(x);
-      if (!plan.covered[idx]) continue;
-      const glm::vec4 c0 = plan.Color(0, idx);
-      const glm::vec4 c1 = plan.Color(1, idx);
-      gl.Color4f(c0.x, c0.y, c0.z, c0.w);
-      gl.SecondaryColor3f(c1.x, c1.y, c1.z);
-      for (int s = 0; s < kMaxTextureStages; ++s) {
-        const glm::vec4 tc = plan.Texcoord(s, x, y);
-        gl.MultiTexCoord4f(GL_TEXTURE0 + static_cast<GLenum>(s), tc.x, tc.y, tc.z, tc.w);
-      }
-      gl.Vertex2f(2.0f * PixelCentre(x, w) - 1.0f, 2.0f * PixelCentre(y, h) - 1.0f);
-    }
-  }
-  gl.End();
-  if (GLenum err = gl.GetError(); err != GL_NO_ERROR)
-    return fail(fmt::format("draw: GL error 0x{:04x}", err));
-  r0->assign(static_cast<size_t>(w) * static_cast<size_t>(h), glm::vec4(0));
-  gl.BindTexture(GL_TEXTURE_2D, target);
-  gl.GetTexImage(GL_TEXTURE_2D, 0, GL_RGBA, GL_FLOAT, r0->data());
-  gl.BindTexture(GL_TEXTURE_2D, 0);
-  cleanup();
-  return true;
+GLenum AtiSwizzleGlEnum(AtiSwizzle swizzle) {
+  return kSwizzles[static_cast<int>(swizzle)].gl;
 }
 
 }  // namespace ps1x::gl

@@ -115,13 +115,19 @@ struct AtifsTranslation {
 std::array<glm::vec4, kMaxConstants> EffectiveConstants(const ExecutionPlan& plan);
 
 // Expects a ps.1.4 Program the validator accepted.
-AtifsTranslation TranslateToAtifs(const Program& program,
-                                  const std::array<glm::vec4, kMaxConstants>& constants,
-                                  const AtifsOptions& options = {});
+[[nodiscard]] AtifsTranslation TranslateToAtifs(
+    const Program& program, const std::array<glm::vec4, kMaxConstants>& constants,
+    const AtifsOptions& options = {});
 
 // The calls as C, one a line ("ColorFragmentOp2ATI(GL_MUL_ATI, GL_REG_0_ATI, GL_NONE, ...)"),
 // for docs, failure messages and debugging.
 std::string AtifsText(const AtifsProgram& program);
+// One call in that spelling, and the GL enums of its operation, argRep and swizzle (one table
+// row per instruction: {op, GL enum, name}).
+std::string AtifsCallText(const AtiCall& call);
+GLenum AtiOpGlEnum(AtiOp op);
+GLenum AtiRepGlEnum(AtiRep rep);
+GLenum AtiSwizzleGlEnum(AtiSwizzle swizzle);
 
 // How texels reach the sampler (docs/atifs-peer.md "Texels").
 enum class AtiTexels {

@@ -11,15 +11,6 @@ namespace ps1x::gl {
 
 namespace {
 
-struct BackendRow {
-  Backend backend;
-  std::string_view name;
-};
-constexpr BackendRow kBackends[] = {
-    {Backend::kOsMesa, "osmesa"},  // offscreen Mesa, the default
-    {Backend::kEgl, "egl"},        // EGL device (GPU) or surfaceless Mesa
-};
-
 // Features ps1x needs, checked by name (design.md pitfall 2: the version number lies).
 constexpr std::string_view kRequiredExtensions[] = {
     "GL_ARB_texture_float",       // RGBA32F register textures
@@ -32,18 +23,6 @@ std::string GetGlString(const GladGLContext& gl, GLenum name) {
 }
 
 }  // namespace
-
-std::string_view BackendName(Backend backend) {
-  for (const auto& row : kBackends)
-    if (row.backend == backend) return row.name;
-  return "?";
-}
-
-std::optional<Backend> ParseBackend(std::string_view name) {
-  for (const auto& row : kBackends)
-    if (row.name == name) return row.backend;
-  return std::nullopt;
-}
 
 bool GlContext::HasExtension(std::string_view name) const {
   return m_extensions.find(fmt::format(" {} ", name)) != std::string::npos;

@@ -11,15 +11,9 @@
 #include <string>
 #include <string_view>
 
+#include "common/run_kinds.h"
+
 namespace ps1x::gl {
-
-enum class Backend {
-  kOsMesa,  // offscreen Mesa (llvmpipe), no display and no GPU: the default
-  kEgl,     // EGL: a GPU through EGL_EXT_platform_device, or surfaceless Mesa
-};
-
-std::string_view BackendName(Backend backend);  // "osmesa", "egl"
-std::optional<Backend> ParseBackend(std::string_view name);
 
 // Which EGL display to open. kAuto prefers a hardware device (EGL_EXT_platform_device without
 // EGL_MESA_device_software), then surfaceless Mesa (EGL_MESA_platform_surfaceless).

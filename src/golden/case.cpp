@@ -85,8 +85,7 @@ std::string ParseCaseJson(const json& j, GoldenCase* c) {
   }
   if (j.contains("engine")) {
     const json& e = j["engine"];
-    std::optional<engine::EngineKind> kind =
-        e.is_string() ? engine::ParseEngine(e.get<std::string>()) : std::nullopt;
+    std::optional<Engine> kind = e.is_string() ? ParseEngine(e.get<std::string>()) : std::nullopt;
     if (!kind)
       return fmt::format("engine: expected reference, multipass or fused, found {}", e.dump());
     c->engine = *kind;

@@ -49,14 +49,14 @@ struct GoldenCase {
   // kScene: the scene file (resolved) and an optional size override.
   std::string scene;
   std::optional<std::array<int, 2>> size;
-  engine::EngineKind engine = engine::EngineKind::kMultipass;
+  Engine engine = Engine::kMultipass;
   bool stages = true;
   CompareThresholds thresholds;  // exact unless case.json says otherwise
   std::string tolerance_reason;  // required when thresholds are not exact
   bool exact() const;
 };
 
-// What `ps1x run` flags turn into (cli/run_options.h RunOptions, minus the outputs): the golden
+// What `ps1x run` flags turn into (run/run_options.h RunOptions, minus the outputs): the golden
 // module cannot link the CLI, so the CLI (and the tests) hand in the very parser `ps1x run`
 // uses, through RunArgsParser (golden/run_args.h).
 struct RunSetup {

@@ -226,11 +226,11 @@ std::optional<StageDivergence> FirstDivergentStage(const CaseRender& r, const st
   return std::nullopt;
 }
 
-CaseOutcome CheckCase(const GoldenCase& c, engine::EngineKind engine_kind, engine::Session& session,
+CaseOutcome CheckCase(const GoldenCase& c, Engine engine_kind, engine::Session& session,
                       const RunArgsParser& parse_args, const CheckOptions& options) {
   CaseOutcome o;
   o.name = c.name;
-  o.engine = std::string(engine::EngineName(engine_kind));
+  o.engine = std::string(EngineName(engine_kind));
   o.thresholds = c.thresholds;
   o.tolerance_reason = c.tolerance_reason;
   o.variants = ListVariants(c);

@@ -68,7 +68,7 @@ struct CaseOutcome {
 };
 
 // Runs one case. Never throws; every problem is in the outcome.
-CaseOutcome CheckCase(const GoldenCase& c, engine::EngineKind engine_kind, engine::Session& session,
+CaseOutcome CheckCase(const GoldenCase& c, Engine engine_kind, engine::Session& session,
                       const RunArgsParser& parse_args, const CheckOptions& options);
 
 // Compares a render with the references in `ref_dir` (final.exr, final.png, and the stage dumps

@@ -22,7 +22,6 @@ namespace ps1x::golden {
 namespace {
 
 namespace fs = std::filesystem;
-using engine::EngineKind;
 using nlohmann::json;
 
 std::string SourceDir() {
@@ -83,7 +82,7 @@ class GoldenTest : public ::testing::Test {
     std::string why;
     bool input_error = false;
     std::optional<CaseRender> r =
-        RenderCase(c, EngineKind::kReference, m_session, ParseRunArgs, &why, &input_error);
+        RenderCase(c, Engine::kReference, m_session, ParseRunArgs, &why, &input_error);
     EXPECT_TRUE(r) << why;
     return r ? *r : CaseRender{};
   }
@@ -95,19 +94,19 @@ class GoldenTest : public ::testing::Test {
     p.backend = "osmesa";
     std::string why;
     std::optional<UpdateResult> u =
-        UpdateReferences(c, variant, Render(c), EngineKind::kReference, p, &why);
+        UpdateReferences(c, variant, Render(c), Engine::kReference, p, &why);
     EXPECT_TRUE(u) << why;
     return u ? *u : UpdateResult{};
   }
 
-  CaseOutcome Check(const GoldenCase& c, EngineKind kind = EngineKind::kReference) {
+  CaseOutcome Check(const GoldenCase& c, Engine kind = Engine::kReference) {
     CheckOptions o;
     o.artifacts_dir = (m_root / "artifacts" / c.name).string();
     return CheckCase(c, kind, m_session, ParseRunArgs, o);
   }
 
   fs::path m_root;
-  engine::Session m_session{engine::BackendKind::kOsMesa};
+  engine::Session m_session{Backend::kOsMesa};
 };
 
 TEST_F(GoldenTest, Update_NewCase_WritesReferencesWithHandDerivedValuesAndProvenance) {
@@ -327,7 +326,7 @@ TEST_F(GoldenTest, Check_UnavailableEngine_FailsWithReasonNeverFallsBack) {
   MakePowCase("pow", PowShader());
   GoldenCase c = Load("pow");
   Update(c);
-  CaseOutcome o = Check(c, EngineKind::kMultipass);
+  CaseOutcome o = Check(c, Engine::kMultipass);
   if (!o.error.empty()) {
     EXPECT_FALSE(o.input_error);  // exit 1, not 2: the case failed
     EXPECT_EQ(o.verdict, Verdict::kFail);
@@ -370,7 +369,7 @@ TEST_F(GoldenTest, LoadCase_Errors_AreClearOneLiners) {
 TEST_F(GoldenTest, LoadCase_Defaults_MultipassExactWithStages) {
   WriteText(m_root / "d" / kCaseFile, "{\"scene\": \"s.json\"}");
   GoldenCase c = Load("d");
-  EXPECT_EQ(c.engine, EngineKind::kMultipass);
+  EXPECT_EQ(c.engine, Engine::kMultipass);
   EXPECT_TRUE(c.exact());
   EXPECT_TRUE(c.stages);
   EXPECT_EQ(c.scene, (m_root / "d" / "s.json").string());

@@ -187,9 +187,8 @@ std::string UtcNow() {
   return buf;
 }
 
-json ProvenanceJson(const GoldenCase& c, const CaseRender& r, engine::EngineKind kind,
-                    const Provenance& p) {
-  const bool gl = kind != engine::EngineKind::kReference;
+json ProvenanceJson(const GoldenCase& c, const CaseRender& r, Engine kind, const Provenance& p) {
+  const bool gl = kind != Engine::kReference;
   json profiles = json::array();
   std::set<std::string> seen;
   for (const std::string& name : r.profiles)
@@ -204,7 +203,7 @@ json ProvenanceJson(const GoldenCase& c, const CaseRender& r, engine::EngineKind
        fs::path(c.kind == CaseKind::kRun ? c.shader : c.scene).lexically_relative(c.dir).string()},
       {"shader_version", r.version.empty() ? json(nullptr) : json(r.version)},
       {"profile", profiles},
-      {"engine", engine::EngineName(kind)},
+      {"engine", EngineName(kind)},
       // The backend and renderer matter to the GL engines only.
       {"backend", gl && !p.backend.empty() ? json(p.backend) : json(nullptr)},
       {"renderer", gl && !p.renderer.empty() ? json(p.renderer) : json(nullptr)},
@@ -216,8 +215,8 @@ json ProvenanceJson(const GoldenCase& c, const CaseRender& r, engine::EngineKind
 }
 
 std::optional<UpdateResult> UpdateReferences(const GoldenCase& c, const std::string& variant,
-                                             const CaseRender& r, engine::EngineKind kind,
-                                             const Provenance& p, std::string* reason) {
+                                             const CaseRender& r, Engine kind, const Provenance& p,
+                                             std::string* reason) {
   UpdateResult out;
   out.ref_dir = ReferenceDir(c, variant);
   const fs::path dir(out.ref_dir), stages_dir = fs::path(out.ref_dir) / kStagesDir;

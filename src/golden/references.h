@@ -50,7 +50,7 @@ struct Provenance {
   std::string renderer;  // Session::RendererDescription(): "Mesa 22.3.6 llvmpipe ..."
   std::string date;      // UTC, ISO 8601; empty: now
 };
-nlohmann::json ProvenanceJson(const GoldenCase& c, const CaseRender& r, engine::EngineKind kind,
+nlohmann::json ProvenanceJson(const GoldenCase& c, const CaseRender& r, Engine kind,
                               const Provenance& p);
 std::string UtcNow();
 
@@ -64,7 +64,7 @@ struct UpdateResult {
 // and removing stage dumps the render no longer has. nullopt and a reason when a file cannot be
 // read or written.
 std::optional<UpdateResult> UpdateReferences(const GoldenCase& c, const std::string& variant,
-                                             const CaseRender& r, engine::EngineKind kind,
-                                             const Provenance& p, std::string* reason);
+                                             const CaseRender& r, Engine kind, const Provenance& p,
+                                             std::string* reason);
 
 }  // namespace ps1x::golden

@@ -88,9 +88,9 @@ void AddStages(const RunResult& run, const Program& program, int object, const s
   }
 }
 
-std::optional<CaseRender> RenderRun(const GoldenCase& c, engine::EngineKind kind,
-                                    engine::Session& session, const RunArgsParser& parse_args,
-                                    std::string* reason, bool* input_error) {
+std::optional<CaseRender> RenderRun(const GoldenCase& c, Engine kind, engine::Session& session,
+                                    const RunArgsParser& parse_args, std::string* reason,
+                                    bool* input_error) {
   *input_error = true;
   RunSetup setup;
   if (!parse_args) {
@@ -146,7 +146,7 @@ std::optional<CaseRender> RenderRun(const GoldenCase& c, engine::EngineKind kind
   std::optional<engine::RunOutput> out = session.Run(kind, request, &engine_reason);
   if (!out) {
     *input_error = false;
-    *reason = fmt::format("engine {} cannot run here: {}", engine::EngineName(kind), engine_reason);
+    *reason = fmt::format("engine {} cannot run here: {}", EngineName(kind), engine_reason);
     return std::nullopt;
   }
   const RunResult& run = out->result;
@@ -169,7 +169,7 @@ std::optional<CaseRender> RenderRun(const GoldenCase& c, engine::EngineKind kind
   return r;
 }
 
-std::optional<CaseRender> RenderSceneCase(const GoldenCase& c, engine::EngineKind kind,
+std::optional<CaseRender> RenderSceneCase(const GoldenCase& c, Engine kind,
                                           engine::Session& session, std::string* reason,
                                           bool* input_error) {
   *input_error = true;
@@ -186,11 +186,12 @@ std::optional<CaseRender> RenderSceneCase(const GoldenCase& c, engine::EngineKin
   scene::RenderOptions options;
   options.engine = kind;
   options.keep_stage_images = c.stages;
-  std::optional<scene::SceneRender> sr = scene::RenderScene(*sc, options, session, &diags);
+  scene::RenderFailure failure = scene::RenderFailure::kNone;
+  std::optional<scene::SceneRender> sr =
+      scene::RenderScene(*sc, options, session, &diags, &failure);
   if (!sr) {
-    // S120 is the engine's refusal: the case fails; anything else is a bad scene (exit 2).
-    for (const Diagnostic& d : diags)
-      if (d.severity == Severity::kError && d.code == "S120") *input_error = false;
+    // An engine's refusal fails the case; a bad scene is an input error (exit 2).
+    if (failure == scene::RenderFailure::kEngineRefused) *input_error = false;
     *reason = HasErrors(diags) ? FirstError(diags, {}) : "the scene did not render";
     return std::nullopt;
   }
@@ -240,7 +241,7 @@ std::optional<CaseRender> RenderSceneCase(const GoldenCase& c, engine::EngineKin
 
 }  // namespace
 
-std::optional<CaseRender> RenderCase(const GoldenCase& c, engine::EngineKind engine_kind,
+std::optional<CaseRender> RenderCase(const GoldenCase& c, Engine engine_kind,
                                      engine::Session& session, const RunArgsParser& parse_args,
                                      std::string* reason, bool* input_error) {
   switch (c.kind) {

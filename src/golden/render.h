@@ -37,7 +37,7 @@ struct CaseRender {
 // Renders `c` with `engine_kind` through `session`. nullopt and a one-line reason when the
 // shader, scene or arguments are bad (*input_error = true: exit 2) or the engine cannot run
 // (*input_error = false: the case fails).
-std::optional<CaseRender> RenderCase(const GoldenCase& c, engine::EngineKind engine_kind,
+std::optional<CaseRender> RenderCase(const GoldenCase& c, Engine engine_kind,
                                      engine::Session& session, const RunArgsParser& parse_args,
                                      std::string* reason, bool* input_error);
 

@@ -11,9 +11,16 @@
 namespace ps1x::scene {
 
 std::optional<SceneRender> RenderScene(const Scene& scene, const RenderOptions& options,
-                                       engine::Session& session, Diagnostics* diags) {
+                                       engine::Session& session, Diagnostics* diags,
+                                       RenderFailure* failure) {
+  RenderFailure ignored = RenderFailure::kNone;
+  if (!failure) failure = &ignored;
+  *failure = RenderFailure::kNone;
   auto jobs = BuildScene(scene, options.build, diags);
-  if (!jobs) return std::nullopt;
+  if (!jobs) {
+    *failure = RenderFailure::kBadScene;
+    return std::nullopt;
+  }
   SceneRender out;
   out.jobs = std::move(*jobs);
   std::vector<RunResult> results;
@@ -34,7 +41,8 @@ std::optional<SceneRender> RenderScene(const Scene& scene, const RenderOptions& 
                         scene.file,
                         {},
                         fmt::format("objects[{}] ({}): engine {}: {}", job.object, job.name,
-                                    engine::EngineName(options.engine), why)});
+                                    EngineName(options.engine), why)});
+      *failure = RenderFailure::kEngineRefused;
       return std::nullopt;
     }
     out.milliseconds += run->milliseconds;

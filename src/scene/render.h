@@ -15,7 +15,7 @@ namespace ps1x::scene {
 
 struct RenderOptions {
   BuildOptions build;
-  engine::EngineKind engine = engine::EngineKind::kMultipass;
+  Engine engine = Engine::kMultipass;
   bool keep_stage_images = false;  // for --dump
   // Called before each object runs: (index among jobs, job count, object name).
   std::function<void(size_t, size_t, const std::string&)> progress;
@@ -28,9 +28,16 @@ struct SceneRender {
   double milliseconds = 0;                 // all engine runs
 };
 
-// Diagnostics from building, plus one S120 error naming the object when an engine cannot run.
-std::optional<SceneRender> RenderScene(const Scene& scene, const RenderOptions& options,
-                                       engine::Session& session, Diagnostics* diags);
+// Why RenderScene returned nothing: the scene itself is bad (an input error), or an engine
+// cannot run one of its objects here (S120).
+enum class RenderFailure { kNone, kBadScene, kEngineRefused };
+
+// Diagnostics from building, plus one S120 error naming the object when an engine cannot run;
+// `failure` (optional) says which of the two stopped it.
+[[nodiscard]] std::optional<SceneRender> RenderScene(const Scene& scene,
+                                                     const RenderOptions& options,
+                                                     engine::Session& session, Diagnostics* diags,
+                                                     RenderFailure* failure = nullptr);
 
 // Banding measure (issue 6), inside one object's highlight: the pixels whose exact colour's
 // brightest channel is within `highlight_fraction` of the object's exact peak. Banding is a

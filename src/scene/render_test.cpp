@@ -32,16 +32,14 @@ TEST(RenderScene, ReferenceMultipassAndFusedAreBitIdenticalOnASmallScene) {
   Diagnostics d;
   auto scene = ParseScene(kScene, "small.json", &d);
   ASSERT_TRUE(scene) << (d.empty() ? "" : FormatDiagnostic(d[0]));
-  engine::Session session(engine::BackendKind::kOsMesa);
+  engine::Session session(Backend::kOsMesa);
   std::vector<std::vector<glm::vec4>> images;
-  for (auto kind : {engine::EngineKind::kReference, engine::EngineKind::kMultipass,
-                    engine::EngineKind::kFused}) {
+  for (auto kind : {Engine::kReference, Engine::kMultipass, Engine::kFused}) {
     RenderOptions options;
     options.engine = kind;
     Diagnostics rd;
     auto r = RenderScene(*scene, options, session, &rd);
-    ASSERT_TRUE(r) << engine::EngineName(kind) << ": "
-                   << (rd.empty() ? "" : FormatDiagnostic(rd.back()));
+    ASSERT_TRUE(r) << EngineName(kind) << ": " << (rd.empty() ? "" : FormatDiagnostic(rd.back()));
     ASSERT_EQ(r->jobs.jobs.size(), 2u);
     images.push_back(r->image);
     int64_t background = 0;
@@ -64,9 +62,9 @@ TEST(RenderScene, ObjectOutsideTheViewRunsNothing) {
                 {"type": "sphere", "center": [40, 0, 0], "material": {"n": 16}}]})",
                           "two.json", &d);
   ASSERT_TRUE(scene);
-  engine::Session session(engine::BackendKind::kOsMesa);
+  engine::Session session(Backend::kOsMesa);
   RenderOptions options;
-  options.engine = engine::EngineKind::kReference;
+  options.engine = Engine::kReference;
   auto r = RenderScene(*scene, options, session, &d);
   ASSERT_TRUE(r);
   ASSERT_EQ(r->jobs.jobs.size(), 1u);

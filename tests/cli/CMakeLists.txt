@@ -1,12 +1,8 @@
-# `ps1x run` input contract (issue 3): flag parsing and procedural textures as unit tests (the
-# CLI's run_options.cpp compiled in), and end-to-end runs of the built ps1x binary.
-if(TARGET ps1x_image)
-  add_executable(ps1x_cli_options_test
-    ${PROJECT_SOURCE_DIR}/src/cli/run_options.cpp
-    run_options_test.cpp
-    procedural_test.cpp)
-  target_include_directories(ps1x_cli_options_test PRIVATE ${PROJECT_SOURCE_DIR}/src)
-  target_link_libraries(ps1x_cli_options_test PRIVATE ps1x_image ps1x_common CLI11::CLI11 fmt::fmt
+# `ps1x run` input contract: flag parsing (the run library) and procedural textures as unit
+# tests, and end-to-end runs of the built ps1x binary.
+if(TARGET ps1x_run)
+  add_executable(ps1x_cli_options_test run_options_test.cpp procedural_test.cpp)
+  target_link_libraries(ps1x_cli_options_test PRIVATE ps1x_run ps1x_image ps1x_common fmt::fmt
     GTest::gtest_main ps1x_warnings)
   gtest_discover_tests(ps1x_cli_options_test TEST_PREFIX "cli." DISCOVERY_TIMEOUT 60
     PROPERTIES ENVIRONMENT "PS1X_SOURCE_DIR=${PROJECT_SOURCE_DIR}")

@@ -1,6 +1,6 @@
 // The `ps1x run` input contract (issue 3): flags -> ShaderInputs. Expected values come from the
 // contract text (u = (x+0.5)/W, ORIGIN + u*DU + v*DV, defaults) worked out by hand here.
-#include "cli/run_options.h"
+#include "run/run_options.h"
 
 #include <gtest/gtest.h>
 
@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-namespace ps1x::cli {
+namespace ps1x::run {
 namespace {
 
 // Parses argv-like words through the real CLI11 registration, then ParseRunFlags.
@@ -30,7 +30,7 @@ TEST(RunOptions, Defaults_MatchTheContract) {
   EXPECT_EQ(o.width, 256);
   EXPECT_EQ(o.height, 256);
   EXPECT_EQ(o.engine, Engine::kReference);
-  EXPECT_EQ(o.backend, Backend::kOsmesa);
+  EXPECT_EQ(o.backend, Backend::kOsMesa);
   EXPECT_FALSE(o.trace.has_value());
   for (int i = 0; i < kMaxConstants; ++i) {
     EXPECT_FALSE(o.inputs.constant_set[static_cast<size_t>(i)]);
@@ -83,6 +83,14 @@ TEST(RunOptions, Constants_SetAndMarkOverride) {
   EXPECT_FALSE(o.inputs.constant_set[3]);
   EXPECT_EQ(o.inputs.constants[0], glm::vec4(0.5f, 0.25f, 1, 0));
   EXPECT_EQ(o.inputs.constants[7], glm::vec4(-2, 0, 0, 3));  // clamping is the profile's job
+}
+
+TEST(RunOptions, Projected_StageAndCount) {
+  RunOptions o;
+  ASSERT_EQ(ParseWords({"--projected", "0", "--projected", "2=3"}, &o), "");
+  EXPECT_EQ(o.inputs.stages[0].projected, 4);  // D3DTTFF_COUNT4 unless given: divide by q
+  EXPECT_EQ(o.inputs.stages[1].projected, 0);
+  EXPECT_EQ(o.inputs.stages[2].projected, 3);
 }
 
 TEST(RunOptions, Stages_TextureSamplerFormatBumpenv) {
@@ -180,6 +188,10 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{{"--sampler", "7=linear"}, "--sampler:"},
         BadCase{{"--bumpenv", "0=1,0,0"}, "--bumpenv: expected N=m00,m01,m10,m11[,lscale,loffset]"},
         BadCase{{"--bumpenv", "0=1,0,0,1,2"}, "--bumpenv:"},
+        BadCase{{"--projected", "6"}, "--projected: expected N or N=COUNT with N in 0..5"},
+        BadCase{{"--projected", "0=5"}, "--projected:"},
+        BadCase{{"--projected", "0=4x"}, "--projected:"},
+        BadCase{{"--projected", "1", "--projected", "1=3"}, "at most once"},
         BadCase{{"--trace", "4,4", "--size", "4x4"},
                 "--trace: expected X,Y with X in 0..3 and Y in 0..3, found '4,4'"},
         BadCase{{"--trace", "1"}, "--trace:"},
@@ -187,4 +199,4 @@ INSTANTIATE_TEST_SUITE_P(
                 "-o: expected a file name ending in .png, .tif, .tiff or .exr"}));
 
 }  // namespace
-}  // namespace ps1x::cli
+}  // namespace ps1x::run

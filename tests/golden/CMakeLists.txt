@@ -30,11 +30,3 @@ endforeach()
 add_test(NAME golden_cli.exit_codes
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli_exit_codes.sh $<TARGET_FILE:ps1x> ${PROJECT_SOURCE_DIR})
 set_tests_properties(golden_cli.exit_codes PROPERTIES LABELS golden TIMEOUT 120)
-
-# The runner's unit tests (src/golden/*_test.cpp) parse case arguments with the `ps1x run`
-# parser, which lives in the ps1x executable's sources (golden/run_args.h): compile it in.
-if(TARGET ps1x_golden_test)
-  target_sources(ps1x_golden_test PRIVATE ${PROJECT_SOURCE_DIR}/src/cli/run_options.cpp)
-  target_include_directories(ps1x_golden_test PRIVATE ${PROJECT_SOURCE_DIR}/src)
-  target_link_libraries(ps1x_golden_test PRIVATE CLI11::CLI11)
-endif()

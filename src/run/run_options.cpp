@@ -1,4 +1,4 @@
-#include "cli/run_options.h"
+#include "run/run_options.h"
 
 #include <fmt/format.h>
 
@@ -12,27 +12,8 @@
 #include "image/image_io.h"
 #include "image/procedural.h"
 
-namespace ps1x::cli {
+namespace ps1x::run {
 namespace {
-
-struct EngineRow {
-  Engine engine;
-  const char* name;
-};
-constexpr EngineRow kEngines[] = {
-    {Engine::kReference, "reference"},  // CPU interpreter (src/reference), the oracle
-    {Engine::kMultipass, "multipass"},  // one GL pass per stage (issue 4)
-    {Engine::kFused, "fused"},          // one GL pass for the whole shader (issue 4)
-};
-
-struct BackendRow {
-  Backend backend;
-  const char* name;
-};
-constexpr BackendRow kBackends[] = {
-    {Backend::kOsmesa, "osmesa"},  // default: no display, no GPU
-    {Backend::kEgl, "egl"},        // surfaceless Mesa or a GPU
-};
 
 struct FormatRow {
   TexelFormat format;
@@ -98,13 +79,6 @@ bool ParseAffine(std::string_view text, AffineInput* out) {
     return false;
   *out = a;
   return true;
-}
-
-bool ParseSize(std::string_view text, int* w, int* h) {
-  size_t x = text.find('x');
-  if (x == std::string_view::npos) return false;
-  return ParseInt(text.substr(0, x), 1, kMaxRunSize, w) &&
-         ParseInt(text.substr(x + 1), 1, kMaxRunSize, h);
 }
 
 bool ParseTrace(std::string_view text, int w, int h, std::pair<int, int>* out) {
@@ -173,18 +147,6 @@ bool HasOutputExtension(const std::string& path) {
 
 }  // namespace
 
-const char* EngineName(Engine e) {
-  for (const EngineRow& r : kEngines)
-    if (r.engine == e) return r.name;
-  return "?";
-}
-
-const char* BackendName(Backend b) {
-  for (const BackendRow& r : kBackends)
-    if (r.backend == b) return r.name;
-  return "?";
-}
-
 void AddRunFlags(CLI::App* cmd, RunFlags* f) {
   cmd->add_option("shader", f->shader, "The .psh shader to run")->required();
   cmd->add_option("--profile", f->profile,
@@ -208,6 +170,9 @@ void AddRunFlags(CLI::App* cmd, RunFlags* f) {
          "N=nearest|linear[,wrap|clamp]: sampler of stage N (default nearest,wrap)");
   repeat("--bumpenv", &f->bumpenvs,
          "N=m00,m01,m10,m11[,lscale,loffset]: bump-environment matrix of stage N");
+  repeat("--projected", &f->projected,
+         "N[=COUNT]: D3DTTFF_PROJECTED on stage N: ps.1.1-1.3 `tex` divides the first COUNT-1 "
+         "coordinates by coordinate COUNT (2..4, default 4: by q); ps.1.4 ignores it");
   cmd->add_option(
       "-o,--output", f->output,
       "Write the final r0: .png/.tif as an 8-bit target holds it, .exr as exact values");
@@ -229,6 +194,90 @@ void AddRunFlags(CLI::App* cmd, RunFlags* f) {
       "Exit: 0 ran, 1 invalid shader, 2 bad flag or input (nothing is written).");
 }
 
+// The per-stage flags: formats, samplers, bump matrices, projection and textures.
+std::string ParseStageFlags(const RunFlags& f, ShaderInputs* inputs) {
+  auto twice = [](std::string_view flag, std::string_view what, std::string_view text) {
+    return fmt::format("{}: expected each {} at most once, found a second '{}'", flag, what, text);
+  };
+  std::array<TexelFormat, kMaxTextureStages> formats;
+  formats.fill(TexelFormat::kRgba8);
+  std::array<bool, kMaxTextureStages> format_seen{}, sampler_seen{}, bump_seen{}, texture_seen{};
+  for (const std::string& text : f.formats) {
+    int n = 0;
+    std::string_view value;
+    TexelFormat fmt_value = TexelFormat::kRgba8;
+    if (!SplitIndexed(text, "", kMaxTextureStages, &n, &value) ||
+        !LookUp(kFormats, value, &FormatRow::format, &fmt_value))
+      return Found("--format", "N=rgba8|v8u8|q8w8v8u8 with N in 0..5", text);
+    if (format_seen[static_cast<size_t>(n)]) return twice("--format", "stage N", text);
+    format_seen[static_cast<size_t>(n)] = true;
+    formats[static_cast<size_t>(n)] = fmt_value;
+  }
+  for (const std::string& text : f.samplers) {
+    int n = 0;
+    std::string_view value;
+    Sampler s;
+    if (!SplitIndexed(text, "", kMaxTextureStages, &n, &value) || !ParseSampler(value, &s))
+      return Found("--sampler", "N=nearest|linear[,wrap|clamp] with N in 0..5", text);
+    if (sampler_seen[static_cast<size_t>(n)]) return twice("--sampler", "stage N", text);
+    sampler_seen[static_cast<size_t>(n)] = true;
+    inputs->stages[static_cast<size_t>(n)].sampler = s;
+  }
+  for (const std::string& text : f.bumpenvs) {
+    int n = 0;
+    std::string_view value;
+    if (!SplitIndexed(text, "", kMaxTextureStages, &n, &value))
+      return Found("--bumpenv", "N=m00,m01,m10,m11[,lscale,loffset] with N in 0..5", text);
+    std::vector<std::string_view> parts = Split(value, ',');
+    std::array<float, 6> m{0, 0, 0, 0, 1, 0};  // lscale 1, loffset 0 when not given
+    bool ok = parts.size() == 4 || parts.size() == 6;
+    for (size_t i = 0; ok && i < parts.size(); ++i) ok = ParseNumber(parts[i], &m[i]);
+    if (!ok) return Found("--bumpenv", "N=m00,m01,m10,m11[,lscale,loffset] with N in 0..5", text);
+    if (bump_seen[static_cast<size_t>(n)]) return twice("--bumpenv", "stage N", text);
+    bump_seen[static_cast<size_t>(n)] = true;
+    inputs->stages[static_cast<size_t>(n)].bumpenv = BumpEnv{m[0], m[1], m[2], m[3], m[4], m[5]};
+  }
+  std::array<bool, kMaxTextureStages> projected_seen{};
+  for (const std::string& text : f.projected) {
+    int n = 0;
+    std::string_view value;
+    int count = 4;  // D3DTTFF_COUNT4: divide by q
+    const bool ok = text.find('=') == std::string::npos
+                        ? ParseInt(text, 0, kMaxTextureStages - 1, &n)
+                        : SplitIndexed(text, "", kMaxTextureStages, &n, &value) &&
+                              ParseInt(value, 2, 4, &count);
+    if (!ok) return Found("--projected", "N or N=COUNT with N in 0..5 and COUNT in 2..4", text);
+    if (projected_seen[static_cast<size_t>(n)]) return twice("--projected", "stage N", text);
+    projected_seen[static_cast<size_t>(n)] = true;
+    inputs->stages[static_cast<size_t>(n)].projected = count;
+  }
+  for (const std::string& text : f.textures) {
+    int n = 0;
+    std::string_view value;
+    if (!SplitIndexed(text, "", kMaxTextureStages, &n, &value) || value.empty())
+      return Found("--texture", "N=FILE|solid:r,g,b,a|ramp|checker:SIZE with N in 0..5", text);
+    size_t i = static_cast<size_t>(n);
+    if (texture_seen[i]) return twice("--texture", "stage N", text);
+    texture_seen[i] = true;
+    std::string reason;
+    std::optional<Texture> tex;
+    if (IsProceduralSpec(value)) {
+      tex = MakeProceduralTexture(value, formats[i], &reason);
+      if (!tex) return fmt::format("--texture: {}", reason);
+    } else {
+      tex = ReadTexture(std::string(value), formats[i], &reason);
+      if (!tex) return fmt::format("--texture: cannot use '{}' for stage {}: {}", value, n, reason);
+    }
+    inputs->stages[i].bound = true;
+    inputs->stages[i].texture = std::move(*tex);
+  }
+  for (size_t i = 0; i < format_seen.size(); ++i) {
+    if (format_seen[i] && !texture_seen[i])
+      return fmt::format("--format: stage {} has a format but no --texture", i);
+  }
+  return {};
+}
+
 std::string ParseRunFlags(const RunFlags& f, RunOptions* out) {
   RunOptions o;
   o.shader = f.shader;
@@ -244,12 +293,14 @@ std::string ParseRunFlags(const RunFlags& f, RunOptions* out) {
     t.dv = glm::vec4(0, 1, 0, 0);
   }
 
-  if (!f.size.empty() && !ParseSize(f.size, &o.width, &o.height))
+  if (!f.size.empty() && !ParseSize(f.size, kMaxRunSize, &o.width, &o.height))
     return Found("--size", "WxH with W and H in 1..8192", f.size);
-  if (!LookUp(kEngines, f.engine, &EngineRow::engine, &o.engine))
-    return Found("--engine", "reference, multipass or fused", f.engine);
-  if (!LookUp(kBackends, f.backend, &BackendRow::backend, &o.backend))
-    return Found("--backend", "osmesa or egl", f.backend);
+  const std::optional<Engine> engine = ParseEngine(f.engine);
+  if (!engine) return Found("--engine", "reference, multipass or fused", f.engine);
+  o.engine = *engine;
+  const std::optional<Backend> backend = ParseBackend(f.backend);
+  if (!backend) return Found("--backend", "osmesa or egl", f.backend);
+  o.backend = *backend;
   if (!f.output.empty() && !HasOutputExtension(f.output))
     return Found("-o", "a file name ending in .png, .tif, .tiff or .exr", f.output);
   if (!f.trace.empty()) {
@@ -302,68 +353,7 @@ std::string ParseRunFlags(const RunFlags& f, RunOptions* out) {
     o.inputs.constant_set[i] = true;
   }
 
-  std::array<TexelFormat, kMaxTextureStages> formats;
-  formats.fill(TexelFormat::kRgba8);
-  std::array<bool, kMaxTextureStages> format_seen{}, sampler_seen{}, bump_seen{}, texture_seen{};
-  for (const std::string& text : f.formats) {
-    int n = 0;
-    std::string_view value;
-    TexelFormat fmt_value = TexelFormat::kRgba8;
-    if (!SplitIndexed(text, "", kMaxTextureStages, &n, &value) ||
-        !LookUp(kFormats, value, &FormatRow::format, &fmt_value))
-      return Found("--format", "N=rgba8|v8u8|q8w8v8u8 with N in 0..5", text);
-    if (format_seen[static_cast<size_t>(n)]) return twice("--format", "stage N", text);
-    format_seen[static_cast<size_t>(n)] = true;
-    formats[static_cast<size_t>(n)] = fmt_value;
-  }
-  for (const std::string& text : f.samplers) {
-    int n = 0;
-    std::string_view value;
-    Sampler s;
-    if (!SplitIndexed(text, "", kMaxTextureStages, &n, &value) || !ParseSampler(value, &s))
-      return Found("--sampler", "N=nearest|linear[,wrap|clamp] with N in 0..5", text);
-    if (sampler_seen[static_cast<size_t>(n)]) return twice("--sampler", "stage N", text);
-    sampler_seen[static_cast<size_t>(n)] = true;
-    o.inputs.stages[static_cast<size_t>(n)].sampler = s;
-  }
-  for (const std::string& text : f.bumpenvs) {
-    int n = 0;
-    std::string_view value;
-    if (!SplitIndexed(text, "", kMaxTextureStages, &n, &value))
-      return Found("--bumpenv", "N=m00,m01,m10,m11[,lscale,loffset] with N in 0..5", text);
-    std::vector<std::string_view> parts = Split(value, ',');
-    std::array<float, 6> m{0, 0, 0, 0, 1, 0};  // lscale 1, loffset 0 when not given
-    bool ok = parts.size() == 4 || parts.size() == 6;
-    for (size_t i = 0; ok && i < parts.size(); ++i) ok = ParseNumber(parts[i], &m[i]);
-    if (!ok) return Found("--bumpenv", "N=m00,m01,m10,m11[,lscale,loffset] with N in 0..5", text);
-    if (bump_seen[static_cast<size_t>(n)]) return twice("--bumpenv", "stage N", text);
-    bump_seen[static_cast<size_t>(n)] = true;
-    o.inputs.stages[static_cast<size_t>(n)].bumpenv = BumpEnv{m[0], m[1], m[2], m[3], m[4], m[5]};
-  }
-  for (const std::string& text : f.textures) {
-    int n = 0;
-    std::string_view value;
-    if (!SplitIndexed(text, "", kMaxTextureStages, &n, &value) || value.empty())
-      return Found("--texture", "N=FILE|solid:r,g,b,a|ramp|checker:SIZE with N in 0..5", text);
-    size_t i = static_cast<size_t>(n);
-    if (texture_seen[i]) return twice("--texture", "stage N", text);
-    texture_seen[i] = true;
-    std::string reason;
-    std::optional<Texture> tex;
-    if (IsProceduralSpec(value)) {
-      tex = MakeProceduralTexture(value, formats[i], &reason);
-      if (!tex) return fmt::format("--texture: {}", reason);
-    } else {
-      tex = ReadTexture(std::string(value), formats[i], &reason);
-      if (!tex) return fmt::format("--texture: cannot use '{}' for stage {}: {}", value, n, reason);
-    }
-    o.inputs.stages[i].bound = true;
-    o.inputs.stages[i].texture = std::move(*tex);
-  }
-  for (size_t i = 0; i < format_seen.size(); ++i) {
-    if (format_seen[i] && !texture_seen[i])
-      return fmt::format("--format: stage {} has a format but no --texture", i);
-  }
+  if (std::string error = ParseStageFlags(f, &o.inputs); !error.empty()) return error;
   *out = std::move(o);
   return {};
 }
@@ -384,4 +374,4 @@ void FillPixelInputs(const RunOptions& options, unsigned color_mask, unsigned te
   }
 }
 
-}  // namespace ps1x::cli
+}  // namespace ps1x::run

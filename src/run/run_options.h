@@ -1,6 +1,6 @@
-// The `ps1x run` input contract (issue 3): the flag text as CLI11 collects it (RunFlags), checked
-// and turned into values (RunOptions) every engine consumes as ShaderInputs. Kept apart from
-// cmd_run.cpp so that tests can drive it without the binary.
+// The `ps1x run` input contract as a library: the flag text as CLI11 collects it (RunFlags),
+// checked and turned into values (RunOptions) every engine consumes as ShaderInputs. The CLI's
+// `ps1x run` and the golden cases' run.args both use it, so a flag means one thing everywhere.
 //
 // Conventions (documented in README "ps1x run"):
 // - Pixel (x, y), x to the right and y down from the top-left, has u = (x+0.5)/W, v = (y+0.5)/H.
@@ -22,17 +22,12 @@
 #include <vector>
 
 #include "common/inputs.h"
+#include "common/run_kinds.h"
 
-namespace ps1x::cli {
+namespace ps1x::run {
 
 constexpr int kDefaultRunSize = 256;
 constexpr int kMaxRunSize = 8192;
-
-enum class Engine { kReference, kMultipass, kFused };
-enum class Backend { kOsmesa, kEgl };
-
-const char* EngineName(Engine e);
-const char* BackendName(Backend b);
 
 // The flags exactly as typed (each repeatable flag keeps every occurrence, in order).
 struct RunFlags {
@@ -40,7 +35,8 @@ struct RunFlags {
   std::string profile;  // empty: the default profile of the shader's version
   std::string size;     // empty: 256x256
   std::string engine = "reference";
-  std::vector<std::string> constants, colors, texcoords, textures, formats, samplers, bumpenvs;
+  std::vector<std::string> constants, colors, texcoords, textures, formats, samplers, bumpenvs,
+      projected;
   std::string output;
   std::string trace;
   bool json = false;
@@ -54,7 +50,7 @@ struct RunOptions {
   std::string profile;
   int width = kDefaultRunSize, height = kDefaultRunSize;
   Engine engine = Engine::kReference;
-  Backend backend = Backend::kOsmesa;
+  Backend backend = Backend::kOsMesa;
   std::array<AffineInput, kMaxColors> colors;            // v0, v1
   std::array<AffineInput, kMaxTextureStages> texcoords;  // t0..t5
   // Constants, constant_set, and every stage's binding, sampler and bump matrix; `pixels` is
@@ -74,11 +70,11 @@ void AddRunFlags(CLI::App* cmd, RunFlags* flags);
 // (image/image_io.h ReadTexture) here, so a bad file is reported before anything runs.
 // Returns an empty string on success, else one line naming the flag, what was expected and what
 // was found: "--const: expected cN=r,g,b,a with N in 0..7, found 'c9=1'".
-std::string ParseRunFlags(const RunFlags& flags, RunOptions* out);
+[[nodiscard]] std::string ParseRunFlags(const RunFlags& flags, RunOptions* out);
 
 // Fills `pixels` at the options' size with the planes selected by the masks (bit i = v#i / t#i);
 // the other planes stay empty, which keeps 8192x8192 runs of small shaders within memory.
 void FillPixelInputs(const RunOptions& options, unsigned color_mask, unsigned texcoord_mask,
                      PixelInputs* pixels);
 
-}  // namespace ps1x::cli
+}  // namespace ps1x::run
