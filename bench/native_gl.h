@@ -19,7 +19,7 @@ struct NativeGl {
   std::unique_ptr<gl::PassRunner> runner;
   std::string reason;  // why there is no context
   NativeGl() {
-    context = gl::CreateContext(gl::Backend::kOsMesa, &reason);
+    context = gl::CreateContext(Backend::kOsMesa, &reason);
     if (!context) return;
     cache = std::make_unique<gl::ProgramCache>(*context);
     runner = std::make_unique<gl::PassRunner>(*context, cache.get());

@@ -231,7 +231,7 @@ void AddSample(Row* r, double render, double inputs, double upload, double draw,
 }
 
 // An engine's render: every object's run plus the compose, as `ps1x render` pays it.
-bool EngineFrame(const scene::Scene& scene, const scene::SceneJobs& jobs, engine::EngineKind kind,
+bool EngineFrame(const scene::Scene& scene, const scene::SceneJobs& jobs, Engine kind,
                  engine::Session& session, Row* row, bool record,
                  const std::vector<glm::vec4>** image_out,
                  std::optional<scene::SceneRender>* keep) {
@@ -373,13 +373,12 @@ int Main(int argc, char** argv) {
   scene::BuildScene(*scene, {}, &warm_diags);  // every fit memoized now
   report.build_warm_ms = MsSince(warm_start);
 
-  engine::Session session(engine::BackendKind::kOsMesa);
+  engine::Session session(Backend::kOsMesa);
   std::string why;
   NativeScene native(&why);
-  const std::vector<engine::EngineKind> kinds = {
-      engine::EngineKind::kReference, engine::EngineKind::kMultipass, engine::EngineKind::kFused};
+  const std::vector<Engine> kinds = {Engine::kReference, Engine::kMultipass, Engine::kFused};
   report.rows.resize(kinds.size() + 1);
-  for (size_t e = 0; e < kinds.size(); ++e) report.rows[e].name = engine::EngineName(kinds[e]);
+  for (size_t e = 0; e < kinds.size(); ++e) report.rows[e].name = EngineName(kinds[e]);
   report.rows.back().name = "native-glsl";
   Row& native_row = report.rows.back();
   if (!native.ok()) native_row.reason = why;

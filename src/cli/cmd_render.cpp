@@ -14,6 +14,7 @@
 
 #include "cli/commands.h"
 #include "common/atomic_file.h"
+#include "common/parse_number.h"
 #include "engine/dump.h"
 #include "engine/engine.h"
 #include "image/compare.h"
@@ -81,26 +82,24 @@ struct ProgressLine {
 };
 
 struct Setup {
-  engine::EngineKind engine = engine::EngineKind::kMultipass;
-  engine::BackendKind backend = engine::BackendKind::kOsMesa;
+  Engine engine = Engine::kMultipass;
+  Backend backend = Backend::kOsMesa;
 };
 
 // Flags checked against the loaded scene (which --size overrides); "" or the usage error.
 std::string CheckFlags(const RenderFlags& f, scene::Scene* scene, Setup* setup) {
   if (!f.size.empty()) {
     int w = 0, h = 0;
-    char x = 0;
-    if (std::sscanf(f.size.c_str(), "%d%c%d", &w, &x, &h) != 3 || x != 'x' || w < 1 || h < 1 ||
-        w > 8192 || h > 8192)
+    if (!ParseSize(f.size, 8192, &w, &h))
       return fmt::format("--size: expected WxH with each side 1..8192, found '{}'", f.size);
     scene->width = w;
     scene->height = h;
   }
   const std::string engine_name = f.engine.empty() ? scene->engine : f.engine;
-  auto engine = engine::ParseEngine(engine_name);
+  auto engine = ParseEngine(engine_name);
   if (!engine)
     return fmt::format("--engine: expected reference, multipass or fused, found '{}'", engine_name);
-  auto backend = engine::ParseBackend(f.backend);
+  auto backend = ParseBackend(f.backend);
   if (!backend) return fmt::format("--backend: expected osmesa or egl, found '{}'", f.backend);
   setup->engine = *engine;
   setup->backend = *backend;
@@ -175,8 +174,8 @@ std::string WriteObjectDump(const RenderFlags& f, const Setup& setup,
   req.extra = {{"scene", f.scene},
                {"object", job.name},
                {"shader", job.shader_origin},
-               {"engine", engine::EngineName(setup.engine)},
-               {"backend", engine::BackendName(setup.backend)},
+               {"engine", EngineName(setup.engine)},
+               {"backend", BackendName(setup.backend)},
                {"frame_size", {render.jobs.width, render.jobs.height}},
                {"frame_rect", {job.rect.x, job.rect.y, job.rect.width, job.rect.height}}};
   std::string why = engine::WriteDump(dir, req, nullptr);
@@ -228,9 +227,8 @@ void PrintSummary(const RenderFlags& f, const Setup& setup, const scene::SceneRe
       "rendered {} ({}x{}, {} objects, engine {}) in {:.0f} ms (build {:.0f} ms, total {:.0f} "
       "ms){}{}\n",
       f.scene, render.jobs.width, render.jobs.height, render.jobs.jobs.size(),
-      engine::EngineName(setup.engine), p.run_ms, p.build_ms,
-      summary["total_milliseconds"].get<double>(), f.output.empty() ? "" : " -> " + f.output,
-      f.dump.empty() ? "" : "; dumps in " + f.dump);
+      EngineName(setup.engine), p.run_ms, p.build_ms, summary["total_milliseconds"].get<double>(),
+      f.output.empty() ? "" : " -> " + f.output, f.dump.empty() ? "" : "; dumps in " + f.dump);
   if (!f.compare_exact) return;
   for (const auto& o : summary["objects"])
     if (o.contains("banding"))
@@ -295,8 +293,8 @@ int Run(const RenderFlags& f) {
   json summary{{"scene", f.scene},
                {"width", render->jobs.width},
                {"height", render->jobs.height},
-               {"engine", engine::EngineName(setup.engine)},
-               {"backend", engine::BackendName(setup.backend)},
+               {"engine", EngineName(setup.engine)},
+               {"backend", BackendName(setup.backend)},
                {"renderer", session.RendererDescription()},
                {"objects", objects},
                {"skipped_objects", skipped},

@@ -136,9 +136,4 @@ bool EmitFused(const Program& program, const Plan& plan, const Profile& profile,
   return true;
 }
 
-bool EmitFusedArithmetic(const Program& program, const Plan& plan, const Profile& profile,
-                         FusedShader* out, std::string* why) {
-  return EmitFused(program, plan, profile, out, why);
-}
-
 }  // namespace ps1x::codegen

@@ -33,81 +33,27 @@ int Key(const Register& r) {
   return static_cast<int>(r.file) * 16 + r.index;
 }
 
-// The inputs of one run, converted once on the CPU with the reference's functions
-// (docs/arithmetic.md "Inputs"; src/reference/interpreter.cpp LoadConstants and InitPixel).
+// The execution plan's values in the types GL takes (float uniforms); nothing is derived here
+// (reference/execution_plan.h states every input rule).
 struct CpuInputs {
+  const ExecutionPlan& plan;
   int width = 0, height = 0;
   std::array<glm::vec4, kMaxConstants> constants{};  // counts (reals under `float`)
   std::array<glm::vec4, kMaxTextureStages> bem{};    // bem matrices: counts, not clamped
   glm::vec4 background{};                            // r0 of uncovered / killed pixels
-  std::vector<uint8_t> covered;                      // 1 per covered pixel
+  const std::vector<uint8_t>& covered;               // 1 per covered pixel
 };
 
-CpuInputs ConvertInputs(const RunRequest& r) {
-  const Profile& p = *r.profile;
-  const ShaderInputs& in = *r.inputs;
-  CpuInputs out;
-  out.width = in.pixels.width;
-  out.height = in.pixels.height;
-  std::array<glm::vec4, kMaxConstants> values{};
-  // D3D8 turns each def into a constant set at bind time: the last def wins, an API set wins
-  // over it (ps1x-reference.md 2.1).
-  for (const Instruction& ins : r.program->instructions)
-    if (ins.op == Opcode::kDef && ins.dst && ins.dst->reg.index >= 0 &&
-        ins.dst->reg.index < kMaxConstants)
-      values[static_cast<size_t>(ins.dst->reg.index)] = {ins.def_values[0], ins.def_values[1],
-                                                         ins.def_values[2], ins.def_values[3]};
-  for (size_t i = 0; i < kMaxConstants; ++i) {
-    if (in.constant_set[i]) values[i] = in.constants[i];
-    for (int c = 0; c < 4; ++c)
-      out.constants[i][c] = static_cast<float>(ref::ConstantValue(values[i][c], p));
-  }
-  for (size_t s = 0; s < kMaxTextureStages; ++s) {
-    const BumpEnv& b = in.stages[s].bumpenv;
-    const std::array<float, 4> m{b.m00, b.m01, b.m10, b.m11};
-    for (int k = 0; k < 4; ++k)
-      out.bem[s][k] = p.IsFloat()
-                          ? m[static_cast<size_t>(k)]
-                          : static_cast<float>(ref::RealToCount(m[static_cast<size_t>(k)], p));
-  }
-  for (int c = 0; c < 4; ++c) {
-    const double b = in.pixels.background[c];
-    out.background[c] =
-        p.IsFloat() ? static_cast<float>(b) : static_cast<float>(ref::RealToCount(b, p));
-  }
-  const size_t n =
-      static_cast<size_t>(std::max(out.width, 0)) * static_cast<size_t>(std::max(out.height, 0));
-  out.covered.assign(n, 1);
-  if (!in.pixels.coverage.empty())
-    for (size_t i = 0; i < n; ++i)
-      out.covered[i] = i < in.pixels.coverage.size() && in.pixels.coverage[i] != 0;
+glm::vec4 ToVec4(const ref::Vec4d& v) {
+  return glm::vec4(static_cast<float>(v[0]), static_cast<float>(v[1]), static_cast<float>(v[2]),
+                   static_cast<float>(v[3]));
+}
+
+CpuInputs ConvertInputs(const ExecutionPlan& x) {
+  CpuInputs out{x, x.width, x.height, {}, {}, ToVec4(x.background), x.covered};
+  for (size_t i = 0; i < kMaxConstants; ++i) out.constants[i] = ToVec4(x.constants[i]);
+  for (size_t s = 0; s < kMaxTextureStages; ++s) out.bem[s] = ToVec4(x.stages[s].bem);
   return out;
-}
-
-// TC(k) as floats; a missing set is (u, v, 0, 1) at the pixel centre, as the reference has it
-// (the same float operations, once per column and row).
-void TexcoordPlane(const std::vector<glm::vec4>& plane, int width, int height,
-                   std::vector<glm::vec4>* out) {
-  std::vector<float> us(static_cast<size_t>(width)), vs(static_cast<size_t>(height));
-  for (int x = 0; x < width; ++x)
-    us[static_cast<size_t>(x)] = (static_cast<float>(x) + 0.5f) / static_cast<float>(width);
-  for (int y = 0; y < height; ++y)
-    vs[static_cast<size_t>(y)] = (static_cast<float>(y) + 0.5f) / static_cast<float>(height);
-  out->resize(static_cast<size_t>(width) * static_cast<size_t>(height));
-  for (size_t y = 0, i = 0; y < vs.size(); ++y)
-    for (size_t x = 0; x < us.size(); ++x, ++i)
-      (*out)[i] = plane.size() > i ? plane[i] : glm::vec4(us[x], vs[y], 0, 1);
-}
-
-// The reference's test for a sampleable stage (sampling.cpp HasTexels, plus `bound`).
-bool HasTexels(const StageBinding& b) {
-  const Texture& t = b.texture;
-  const size_t faces = t.type == TextureType::kCube ? 6 : 1;
-  const size_t depth =
-      t.type == TextureType::kVolume ? static_cast<size_t>(std::max(t.depth, 0)) : 1;
-  return b.bound && t.width > 0 && t.height > 0 && depth > 0 &&
-         t.texels.size() >=
-             4 * faces * depth * static_cast<size_t>(t.width) * static_cast<size_t>(t.height);
 }
 
 // Adds the wall time of its scope to *ms.
@@ -129,15 +75,17 @@ class Stopwatch {
 // Rows per band of a converted upload: a 4096-wide band is 4 MB, not a frame-sized buffer.
 constexpr int kBandPixels = 1 << 18;
 
-// v# as counts, uploaded band by band; a missing colour is white (the `ps1x run` contract).
+// v# as counts, uploaded band by band; a missing colour is the plan's (MissingColor).
 // `inputs_ms` gets the conversion, `upload_ms` the uploads.
-void UploadColorPlane(const RunRequest& r, int index, gl::FloatTexture* t,
+void UploadColorPlane(const ExecutionPlan& x, int index, gl::FloatTexture* t,
                       std::vector<glm::vec4>* band, GlTimes* times) {
-  const PixelInputs& px = r.inputs->pixels;
+  const PixelInputs& px = x.inputs->pixels;
   const size_t w = static_cast<size_t>(px.width);
   const auto& plane = px.color[static_cast<size_t>(index)];
-  const ref::ColorTable value(*r.profile);
-  const float white = static_cast<float>(value(1.0f));
+  const ref::ColorTable value(*x.profile);
+  const glm::vec4 missing_real = MissingColor();
+  glm::vec4 missing;
+  value.Convert(&missing_real.x, 4, &missing.x);
   const int rows = std::max(1, kBandPixels / px.width);
   for (int y = 0; y < px.height; y += rows) {
     const int count = std::min(rows, px.height - y);
@@ -147,7 +95,7 @@ void UploadColorPlane(const RunRequest& r, int index, gl::FloatTexture* t,
       band->resize(size);
       const size_t given = plane.size() > first ? std::min(plane.size() - first, size) : 0;
       if (given > 0) value.Convert(&plane[first].x, 4 * given, &(*band)[0].x);
-      std::fill(band->begin() + static_cast<std::ptrdiff_t>(given), band->end(), glm::vec4(white));
+      std::fill(band->begin() + static_cast<std::ptrdiff_t>(given), band->end(), missing);
     }
     Stopwatch sw(&times->upload_ms);
     t->UploadRows(y, count, band->data());
@@ -207,7 +155,7 @@ class RunTextures {
       t = m_s->Take(m_w, m_h, reason);
       if (!t) return nullptr;
       if (reg.file == RegFile::kColor) {
-        UploadColorPlane(m_r, reg.index, t.get(), &m_s->plane, m_times);
+        UploadColorPlane(m_in.plan, reg.index, t.get(), &m_s->plane, m_times);
       } else if (!Clear(t.get(), reason)) {
         return nullptr;
       }
@@ -258,7 +206,7 @@ class RunTextures {
       }
       {
         Stopwatch sw(&m_times->inputs_ms);
-        TexcoordPlane(given, m_w, m_h, &m_s->plane);
+        m_in.plan.TexcoordPlane(k, &m_s->plane);
       }
       Stopwatch sw(&m_times->upload_ms);
       t->Upload(m_s->plane);
@@ -270,18 +218,15 @@ class RunTextures {
     Image& im = m_images[m];
     if (!im.texture) {
       const StageBinding& b = m_r.inputs->stages[static_cast<size_t>(m)];
+      const StageInputs& st = m_in.plan.stages[static_cast<size_t>(m)];
       int w = 1, h = 1;
-      std::vector<glm::vec4> texels = gl::TexelStack(b.texture, b.bound, &w, &h, &im.size);
+      std::vector<glm::vec4> texels = gl::TexelStack(b.texture, st.sampleable, &w, &h, &im.size);
       Stopwatch sw(&m_times->upload_ms);
       im.texture = gl::FloatTexture::Create(*m_s->context, w, h, reason);
       if (!im.texture) return nullptr;
       im.texture->Upload(texels);
-      if (HasTexels(b)) {
-        const int type = b.texture.type == TextureType::kCube     ? 1
-                         : b.texture.type == TextureType::kVolume ? 2
-                                                                  : 0;
-        im.mode = glm::vec4(b.sampler.wrap == Wrap::kWrap ? 1 : 0,
-                            b.sampler.filter == Filter::kLinear ? 1 : 0, type, 0);
+      if (st.sampleable) {
+        im.mode = glm::vec4(st.wrap ? 1 : 0, st.linear ? 1 : 0, codegen::SamplerType(st.type), 0);
         const std::array<bool, 4> sg = gl::SignedChannels(b.texture.format);
         im.is_signed = glm::vec4(sg[0], sg[1], sg[2], sg[3]);
       }
@@ -329,15 +274,13 @@ class RunTextures {
       pass->uniforms.push_back({codegen::ImageUniform(m, "mode"), im->mode});
       pass->uniforms.push_back({codegen::ImageUniform(m, "signed"), im->is_signed});
     }
-    for (int m : io.bumpenv) {
-      const BumpEnv& b = m_r.inputs->stages[static_cast<size_t>(m)].bumpenv;
-      pass->uniforms.push_back({codegen::BumpEnvUniform(m), glm::vec4(b.m00, b.m01, b.m10, b.m11)});
-    }
-    for (int m : io.luminance) {
-      const BumpEnv& b = m_r.inputs->stages[static_cast<size_t>(m)].bumpenv;
+    for (int m : io.bumpenv)
       pass->uniforms.push_back(
-          {codegen::LuminanceUniform(m), glm::vec4(b.lscale, b.loffset, 0, 0)});
-    }
+          {codegen::BumpEnvUniform(m), m_in.plan.stages[static_cast<size_t>(m)].bumpenv});
+    for (int m : io.luminance)
+      pass->uniforms.push_back(
+          {codegen::LuminanceUniform(m),
+           glm::vec4(m_in.plan.stages[static_cast<size_t>(m)].luminance, 0, 0)});
     if (io.state_output >= 0) {
       gl::FloatTexture* t = State(reason);
       if (!t) return false;
@@ -410,21 +353,6 @@ void AddFlags(const std::vector<glm::vec4>& flags, const std::vector<uint8_t>& c
       counts->clipped[c] += k[c];
     }
   }
-}
-
-bool HasOp(const Program& program, const Plan& plan, bool (*pred)(Opcode)) {
-  for (const Stage& st : plan.stages) {
-    if (!st.live) continue;
-    for (int i : st.instructions)
-      if (pred(program.instructions[static_cast<size_t>(i)].op)) return true;
-  }
-  return false;
-}
-bool IsKill(Opcode op) {
-  return op == Opcode::kTexkill;
-}
-bool IsDepth(Opcode op) {
-  return op == Opcode::kTexdepth || op == Opcode::kTexm3x2depth;
 }
 
 // killed and depth from the final state; res->r0 holds the final r0 as read back and gets
@@ -551,8 +479,8 @@ RegisterImage StageImage(RunContext& c, const Stage& stage, const Register& reg,
   im.mask = 0;
   for (int index : stage.instructions) {
     const Instruction& ins = program.instructions[static_cast<size_t>(index)];
-    if (codegen::WritesRegister(ins) && ins.dst->reg == reg)
-      im.mask |= codegen::WrittenMask(ins, program.version.Number());
+    if (WritesRegister(ins) && ins.dst->reg == reg)
+      im.mask |= WrittenMask(ins, program.version.Number());
   }
   im.width = c.in.width;
   im.height = c.in.height;
@@ -622,12 +550,10 @@ bool RunMultipass(RunContext& c) {
     for (const Register& reg : shaders.back().io.textures) last_read[Key(reg)] = stages.size();
     stages.push_back(&stage);
   }
-  const size_t boundary = PhaseBoundary(*c.r.program);
   bool alpha_lost = false;
   for (size_t i = 0; i < stages.size(); ++i) {
     const Stage& stage = *stages[i];
-    if (!alpha_lost && !stage.instructions.empty() &&
-        static_cast<size_t>(stage.instructions[0]) > boundary) {
+    if (!alpha_lost && c.in.plan.AfterPhase(stage)) {
       alpha_lost = true;
       if (!RunPhaseCopies(c)) return false;
     }
@@ -644,7 +570,7 @@ bool RunMultipass(RunContext& c) {
   const bool state = c.run.HasState() && (c.has_kill || c.has_depth);
   if (state) c.ReadInto(*c.run.State(c.reason), &c.s.state);
   Stopwatch sw(&c.times.counts_ms);
-  if (!alpha_lost && boundary < c.r.program->instructions.size())
+  if (!alpha_lost && c.in.plan.has_phase)
     for (glm::vec4& v : r0) v.w = 0;
   Finish(c.in, state ? &c.s.state : nullptr, c.has_kill, c.has_depth, &c.res);
   return true;
@@ -652,7 +578,7 @@ bool RunMultipass(RunContext& c) {
 
 }  // namespace
 
-uint64_t EstimatedRunBytes(EngineKind engine, const RunRequest& r, int input_planes) {
+uint64_t EstimatedRunBytes(Engine engine, const RunRequest& r, int input_planes) {
   const uint64_t pixels = static_cast<uint64_t>(std::max(r.inputs->pixels.width, 0)) *
                           static_cast<uint64_t>(std::max(r.inputs->pixels.height, 0));
   // Frame-sized planes: the inputs, the result's r0 and one readback buffer, plus the coverage
@@ -665,7 +591,7 @@ uint64_t EstimatedRunBytes(EngineKind engine, const RunRequest& r, int input_pla
     for (int i : st.instructions) {
       codegen::CollectInstructionIo(*r.program, i, &io);
       const Instruction& ins = r.program->instructions[static_cast<size_t>(i)];
-      if (ins.dst && codegen::WritesRegister(ins)) {
+      if (ins.dst && WritesRegister(ins)) {
         ++written;
         if (std::find(io.registers.begin(), io.registers.end(), ins.dst->reg) == io.registers.end())
           io.registers.push_back(ins.dst->reg);
@@ -676,14 +602,14 @@ uint64_t EstimatedRunBytes(EngineKind engine, const RunRequest& r, int input_pla
       std::count_if(io.registers.begin(), io.registers.end(),
                     [](const Register& reg) { return reg.file == RegFile::kColor; }));
   const uint64_t texcoords = io.texcoords.size();
-  if (engine == EngineKind::kFused)  // registers are locals; targets r0, counts, state
+  if (engine == Engine::kFused)  // registers are locals; targets r0, counts, state
     planes += colors + texcoords + 1 + (r.statistics ? 1 : 0) + (io.state ? 1 : 0);
-  if (engine == EngineKind::kMultipass) {
+  if (engine == Engine::kMultipass) {
     // Every register's texture, and the outputs of a stage (two registers, flags, state).
     planes += io.registers.size() + texcoords + 4;
     if (r.options.keep_stage_images) planes += written;
   }
-  if (engine == EngineKind::kReference && r.options.keep_stage_images) planes += written;
+  if (engine == Engine::kReference && r.options.keep_stage_images) planes += written;
   return kEstimatedBaseBytes + pixels * (16 * planes + 1);
 }
 
@@ -698,7 +624,7 @@ uint64_t AvailableBytes() {
   return kb * 1024;
 }
 
-GlEngines::GlEngines(BackendKind backend) : m_backend(backend) {}
+GlEngines::GlEngines(Backend backend) : m_backend(backend) {}
 GlEngines::~GlEngines() {
   if (m_state) {
     // Textures and programs belong to the context: release them first.
@@ -713,28 +639,13 @@ std::string GlEngines::RendererDescription() const {
   if (!m_state || !m_state->context) return {};
   return m_state->context->info().renderer + " " + m_state->context->info().version;
 }
-int GlEngines::ProgramsCompiled() const {
-  return m_state && m_state->cache ? m_state->cache->stats().compiles : 0;
-}
-int GlEngines::CacheHits() const {
-  return m_state && m_state->cache ? m_state->cache->stats().hits : 0;
-}
-size_t GlEngines::CachedPrograms() const {
-  return m_state && m_state->cache ? m_state->cache->size() : 0;
-}
 
-std::optional<RunOutput> GlEngines::Run(EngineKind engine, const RunRequest& request,
+std::optional<RunOutput> GlEngines::Run(Engine engine, const ExecutionPlan& x,
                                         std::string* reason) {
-  // Only the channels used, as the reference runs it (validate/plan.h LiveProgram).
-  const Program live = LiveProgram(*request.program, *request.plan);
-  RunRequest live_request = request;
-  live_request.program = &live;
-  const RunRequest& r = live_request;
+  const RunRequest r{&x.program, &x.plan, x.profile, x.inputs, x.requested, x.statistics};
   if (!m_state) {
     auto state = std::make_unique<State>();
-    const gl::Backend backend =
-        m_backend == BackendKind::kEgl ? gl::Backend::kEgl : gl::Backend::kOsMesa;
-    state->context = gl::CreateContext(backend, reason);
+    state->context = gl::CreateContext(m_backend, reason);
     if (!state->context) return std::nullopt;
     state->cache = std::make_unique<gl::ProgramCache>(*state->context);
     state->runner = std::make_unique<gl::PassRunner>(*state->context, state->cache.get());
@@ -762,31 +673,19 @@ std::optional<RunOutput> GlEngines::Run(EngineKind engine, const RunRequest& req
   const gl::CompileStats before = s.cache->stats();
   RunOutput out;
   CheckPhaseAlpha(*r.program, &out.diagnostics);  // the reference's warnings, from the text
-  CpuInputs in;
-  {
-    Stopwatch sw(&out.gl_times.inputs_ms);
-    in = ConvertInputs(r);
-  }
+  const CpuInputs in = ConvertInputs(x);
   RunResult& res = out.result;
   res.width = in.width;
   res.height = in.height;
   res.grid_denominator = profile.grid_denominator;
   // The sampler state of every stage, baked into the texture stages' text (texture_emitter.h).
   codegen::SamplerKeys keys{};
-  for (size_t m = 0; m < keys.size(); ++m) {
-    const StageBinding& b = r.inputs->stages[m];
-    if (!HasTexels(b)) continue;  // opaque black: 1x1, nearest
-    keys[m].wrap = b.sampler.wrap == Wrap::kWrap;
-    keys[m].linear = b.sampler.filter == Filter::kLinear;
-    keys[m].type = b.texture.type == TextureType::kCube     ? 1
-                   : b.texture.type == TextureType::kVolume ? 2
-                                                            : 0;
-  }
+  for (size_t m = 0; m < keys.size(); ++m) keys[m] = codegen::KeyOf(x.stages[m]);
   RunTextures run(&s, r, in, &out.gl_times);
   RunContext c{s, r, in, run, out.gl_times, res, keys, reason};
-  c.has_kill = HasOp(*r.program, *r.plan, IsKill);
-  c.has_depth = r.statistics && HasOp(*r.program, *r.plan, IsDepth);
-  if (!(engine == EngineKind::kFused ? RunFused(c) : RunMultipass(c))) return std::nullopt;
+  c.has_kill = x.has_kill;
+  c.has_depth = r.statistics && x.has_depth;
+  if (!(engine == Engine::kFused ? RunFused(c) : RunMultipass(c))) return std::nullopt;
   const gl::CompileStats& after = s.cache->stats();
   out.programs_compiled = after.compiles - before.compiles;
   out.compile_milliseconds = after.cold_ms - before.cold_ms;

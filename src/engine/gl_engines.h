@@ -23,32 +23,28 @@ namespace ps1x::engine {
 // them in host memory), above kEstimatedBaseBytes for the process itself. An upper bound, for
 // refusing a size the machine cannot hold.
 inline constexpr uint64_t kEstimatedBaseBytes = uint64_t{160} << 20;
-uint64_t EstimatedRunBytes(EngineKind engine, const RunRequest& request, int input_planes);
+uint64_t EstimatedRunBytes(Engine engine, const RunRequest& request, int input_planes);
 // What this machine can give a process now (MemAvailable of /proc/meminfo); 0 when unknown.
 uint64_t AvailableBytes();
 
 class GlEngines {
  public:
-  explicit GlEngines(BackendKind backend);
+  explicit GlEngines(Backend backend);
   ~GlEngines();
   GlEngines(const GlEngines&) = delete;
   GlEngines& operator=(const GlEngines&) = delete;
 
   // The context is created on the first call (the session's backend); nullopt and a reason
   // naming what is missing when it cannot be.
-  std::optional<RunOutput> Run(EngineKind engine, const RunRequest& request, std::string* reason);
+  [[nodiscard]] std::optional<RunOutput> Run(Engine engine, const ExecutionPlan& plan,
+                                             std::string* reason);
   // GL_RENDERER and GL_VERSION; empty before the first run.
   std::string RendererDescription() const;
-  // Program cache counters over the session (cold = compiles, warm = hits); zero before the
-  // first run.
-  int ProgramsCompiled() const;
-  int CacheHits() const;
-  size_t CachedPrograms() const;
 
   struct State;
 
  private:
-  BackendKind m_backend;
+  Backend m_backend;
   std::unique_ptr<State> m_state;
 };
 

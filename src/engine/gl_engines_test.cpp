@@ -41,9 +41,9 @@ std::optional<Checked> Check(const std::string& text, const Profile* profile) {
 }
 
 // PS1X_TEST_BACKEND=egl runs the same tests on EGL (tests/gl/CMakeLists.txt variants).
-BackendKind TestBackend() {
+Backend TestBackend() {
   const char* env = std::getenv("PS1X_TEST_BACKEND");
-  return env ? ParseBackend(env).value_or(BackendKind::kOsMesa) : BackendKind::kOsMesa;
+  return env ? ParseBackend(env).value_or(Backend::kOsMesa) : Backend::kOsMesa;
 }
 
 std::string ReadText(const std::filesystem::path& p) {
@@ -148,6 +148,10 @@ ShaderInputs MakeInputs(const Program& p, unsigned seed) {
   for (int s = 0; s < kMaxTextureStages; ++s)
     in.stages[static_cast<size_t>(s)] = MakeTexture(kinds[static_cast<size_t>(s)], s, &rng);
   in.stages[5].bound = false;  // an unbound stage samples opaque black
+  // D3DTTFF_PROJECTED on some stages (ps.1.1-1.3 `tex`), with every COUNT; q and z include 0.
+  for (int s = 0; s < kMaxTextureStages; ++s)
+    in.stages[static_cast<size_t>(s)].projected =
+        std::array<int, 4>{0, 4, 3, 2}[(seed + static_cast<unsigned>(s)) % 4];
   in.pixels.coverage.resize(n);
   for (size_t i = 0; i < n; ++i) in.pixels.coverage[i] = (i % 11) != 3;
   in.pixels.background = {0.25f, 0.5f, 0.75f, 1.0f};
@@ -181,13 +185,13 @@ bool Differential(Session* session, const Checked& c, const Profile& profile, un
   const ShaderInputs in = MakeInputs(c.program, seed);
   RunRequest request{&c.program, &c.plan, &profile, &in, {}};
   std::string reason;
-  auto ref = session->Run(EngineKind::kReference, request, &reason);
+  auto ref = session->Run(Engine::kReference, request, &reason);
   if (!ref) {
     ADD_FAILURE() << "reference: " << reason;
     return false;
   }
   int bad = 0;
-  for (EngineKind kind : {EngineKind::kMultipass, EngineKind::kFused}) {
+  for (Engine kind : {Engine::kMultipass, Engine::kFused}) {
     const std::string name(EngineName(kind));
     auto gl = session->Run(kind, request, &reason);
     if (!gl) {
@@ -212,7 +216,7 @@ bool Differential(Session* session, const Checked& c, const Profile& profile, un
     EXPECT_EQ(g.totals.clipped, e.totals.clipped) << name;
     EXPECT_EQ(g.totals.saturated, e.totals.saturated) << name;
     bad += g.totals.clipped != e.totals.clipped || g.totals.saturated != e.totals.saturated;
-    if (kind != EngineKind::kMultipass) continue;
+    if (kind != Engine::kMultipass) continue;
     EXPECT_EQ(g.stages.size(), e.stages.size());
     if (g.stages.size() != e.stages.size()) return false;
     for (size_t s = 0; s < e.stages.size(); ++s) {
@@ -298,11 +302,11 @@ TEST(GlEngines, EveryFixture_PlainRender_R0AndKillsIdentical_NoStatistics) {
     const ShaderInputs in = MakeInputs(c->program, 29);
     RunRequest request{&c->program, &c->plan, &profile, &in, {}};
     std::string reason;
-    auto ref = session.Run(EngineKind::kReference, request, &reason);
+    auto ref = session.Run(Engine::kReference, request, &reason);
     ASSERT_TRUE(ref) << reason;
     request.statistics = false;
     request.options.keep_stage_images = false;
-    for (EngineKind kind : {EngineKind::kMultipass, EngineKind::kFused}) {
+    for (Engine kind : {Engine::kMultipass, Engine::kFused}) {
       const std::string name(EngineName(kind));
       auto gl = session.Run(kind, request, &reason);
       ASSERT_TRUE(gl) << name << ": " << reason;
@@ -338,19 +342,19 @@ TEST(GlEngines, EstimatedRunBytes_HandCountedPlanes) {
   request.options.keep_stage_images = false;
   const uint64_t pixels = 300000, plane = 16 * pixels, coverage = pixels;
   // CPU: 2 inputs + r0 + a readback buffer. Fused GL: v0, TC(0), r0 and counts targets.
-  EXPECT_EQ(EstimatedRunBytes(EngineKind::kFused, request, 2),
+  EXPECT_EQ(EstimatedRunBytes(Engine::kFused, request, 2),
             kEstimatedBaseBytes + 4 * plane + 4 * plane + coverage);
   // Multipass GL: t0, v0, r0 textures, TC(0), and one stage's four outputs.
-  EXPECT_EQ(EstimatedRunBytes(EngineKind::kMultipass, request, 2),
+  EXPECT_EQ(EstimatedRunBytes(Engine::kMultipass, request, 2),
             kEstimatedBaseBytes + 4 * plane + 8 * plane + coverage);
   // With the stage images kept: one per written register per stage (t0, r0).
   request.options.keep_stage_images = true;
-  EXPECT_EQ(EstimatedRunBytes(EngineKind::kMultipass, request, 2),
+  EXPECT_EQ(EstimatedRunBytes(Engine::kMultipass, request, 2),
             kEstimatedBaseBytes + 4 * plane + 10 * plane + coverage);
   // A plain fused render drops the counts target.
   request.options.keep_stage_images = false;
   request.statistics = false;
-  EXPECT_EQ(EstimatedRunBytes(EngineKind::kFused, request, 2),
+  EXPECT_EQ(EstimatedRunBytes(Engine::kFused, request, 2),
             kEstimatedBaseBytes + 4 * plane + 3 * plane + coverage);
   EXPECT_GT(AvailableBytes(), uint64_t{0});  // Linux: /proc/meminfo
 }
@@ -552,7 +556,7 @@ TEST(GlEngines, RandomValidPrograms_MultipassFusedReferenceIdentical) {
 // ---- Determinism across backends: the same run on OSMesa and on EGL (surfaceless Mesa here)
 // gives identical bytes (integer-count arithmetic, design.md pitfall 3).
 TEST(GlEngines, OsMesaAndEgl_IdenticalBytes) {
-  Session osmesa(BackendKind::kOsMesa), egl(BackendKind::kEgl);
+  Session osmesa(Backend::kOsMesa), egl(Backend::kEgl);
   int compared = 0;
   for (const char* name : {"ps11_texm3x3spec.psh", "ps13_texm3x2depth.psh", "ps14_projected.psh",
                            "ps11_texbem.psh", "ps12_texreg2rgb.psh", "pow_m8.psh"}) {
@@ -567,7 +571,7 @@ TEST(GlEngines, OsMesaAndEgl_IdenticalBytes) {
       SCOPED_TRACE(std::string(name) + " under " + profile->name);
       const ShaderInputs in = MakeInputs(checked->program, 5);
       RunRequest request{&checked->program, &checked->plan, profile, &in, {}};
-      for (EngineKind kind : {EngineKind::kMultipass, EngineKind::kFused}) {
+      for (Engine kind : {Engine::kMultipass, Engine::kFused}) {
         std::string why_a, why_b;
         auto a = osmesa.Run(kind, request, &why_a);
         auto b = egl.Run(kind, request, &why_b);
@@ -608,7 +612,7 @@ TEST(GlEngines, AlphaReadAfterPhase_WarnsX001OnEveryEngine_AndReadsZero) {
   ASSERT_TRUE(checked);
   const ShaderInputs in = MakeInputs(checked->program, 3);
   RunRequest request{&checked->program, &checked->plan, &profile, &in, {}};
-  for (EngineKind kind : {EngineKind::kReference, EngineKind::kMultipass, EngineKind::kFused}) {
+  for (Engine kind : {Engine::kReference, Engine::kMultipass, Engine::kFused}) {
     std::string why;
     auto out = session.Run(kind, request, &why);
     ASSERT_TRUE(out) << why;
@@ -635,18 +639,18 @@ TEST(GlEngines, ProgramCache_IdenticalStagesCompileOnce_SecondRunCompilesNothing
   const ShaderInputs in = MakeInputs(checked->program, 9);
   RunRequest request{&checked->program, &checked->plan, &profile, &in, {}};
   std::string why;
-  auto cold = session.Run(EngineKind::kMultipass, request, &why);
+  auto cold = session.Run(Engine::kMultipass, request, &why);
   ASSERT_TRUE(cold) << why;
   EXPECT_EQ(cold->result.stages.size(), 5u);
   EXPECT_EQ(cold->programs_compiled, 3) << "tex, mad, and one mul_x4 for three stages";
-  auto warm = session.Run(EngineKind::kMultipass, request, &why);
+  auto warm = session.Run(Engine::kMultipass, request, &why);
   ASSERT_TRUE(warm) << why;
   EXPECT_EQ(warm->programs_compiled, 0);
   EXPECT_EQ(warm->compile_milliseconds, 0.0);
-  auto fused_cold = session.Run(EngineKind::kFused, request, &why);
+  auto fused_cold = session.Run(Engine::kFused, request, &why);
   ASSERT_TRUE(fused_cold) << why;
   EXPECT_EQ(fused_cold->programs_compiled, 1);
-  auto fused_warm = session.Run(EngineKind::kFused, request, &why);
+  auto fused_warm = session.Run(Engine::kFused, request, &why);
   ASSERT_TRUE(fused_warm) << why;
   EXPECT_EQ(fused_warm->programs_compiled, 0);
   std::printf("cold multipass %.1f ms (%.1f compiling), warm %.1f ms; fused cold %.1f, warm %.1f\n",

@@ -29,7 +29,7 @@ void AddRun(const engine::RunOutput& run, ScenePhases* p) {
 
 // Runs every job on the engine into out->outputs; false after an S120 error.
 bool RunJobs(const Scene& scene, const RenderOptions& options, engine::Session& session,
-             SceneRender* out, Diagnostics* diags) {
+             SceneRender* out, Diagnostics* diags, RenderFailure* failure) {
   for (size_t j = 0; j < out->jobs.jobs.size(); ++j) {
     const ObjectJob& job = out->jobs.jobs[j];
     if (options.progress) options.progress(j, out->jobs.jobs.size(), job.name);
@@ -47,7 +47,8 @@ bool RunJobs(const Scene& scene, const RenderOptions& options, engine::Session& 
                         scene.file,
                         {},
                         fmt::format("objects[{}] ({}): engine {}: {}", job.object, job.name,
-                                    engine::EngineName(options.engine), why)});
+                                    EngineName(options.engine), why)});
+      *failure = RenderFailure::kEngineRefused;
       return false;
     }
     AddRun(*run, &out->phases);
@@ -58,8 +59,8 @@ bool RunJobs(const Scene& scene, const RenderOptions& options, engine::Session& 
 
 // Runs the jobs of out->jobs and composes the image.
 bool RunAndCompose(const Scene& scene, const RenderOptions& options, engine::Session& session,
-                   SceneRender* out, Diagnostics* diags) {
-  if (!RunJobs(scene, options, session, out, diags)) return false;
+                   SceneRender* out, Diagnostics* diags, RenderFailure* failure) {
+  if (!RunJobs(scene, options, session, out, diags, failure)) return false;
   const auto start = std::chrono::steady_clock::now();
   std::vector<RunResult> finals(out->outputs.size());  // r0 alone: stage images stay put
   for (size_t j = 0; j < finals.size(); ++j) {
@@ -79,19 +80,27 @@ std::optional<SceneRender> RenderJobs(const Scene& scene, const SceneJobs& jobs,
                                       Diagnostics* diags) {
   SceneRender out;
   out.jobs = jobs;
-  if (!RunAndCompose(scene, options, session, &out, diags)) return std::nullopt;
+  RenderFailure ignored = RenderFailure::kNone;
+  if (!RunAndCompose(scene, options, session, &out, diags, &ignored)) return std::nullopt;
   return out;
 }
 
 std::optional<SceneRender> RenderScene(const Scene& scene, const RenderOptions& options,
-                                       engine::Session& session, Diagnostics* diags) {
+                                       engine::Session& session, Diagnostics* diags,
+                                       RenderFailure* failure) {
+  RenderFailure ignored = RenderFailure::kNone;
+  if (!failure) failure = &ignored;
+  *failure = RenderFailure::kNone;
   const auto build_start = std::chrono::steady_clock::now();
   auto jobs = BuildScene(scene, options.build, diags);
-  if (!jobs) return std::nullopt;
+  if (!jobs) {
+    *failure = RenderFailure::kBadScene;
+    return std::nullopt;
+  }
   SceneRender out;
   out.phases.build_ms = MsSince(build_start);
   out.jobs = std::move(*jobs);
-  if (!RunAndCompose(scene, options, session, &out, diags)) return std::nullopt;
+  if (!RunAndCompose(scene, options, session, &out, diags, failure)) return std::nullopt;
   return out;
 }
 

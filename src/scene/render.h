@@ -15,7 +15,7 @@ namespace ps1x::scene {
 
 struct RenderOptions {
   BuildOptions build;
-  engine::EngineKind engine = engine::EngineKind::kMultipass;
+  Engine engine = Engine::kMultipass;
   bool keep_stage_images = false;  // for --dump
   // Called before each object runs: (index among jobs, job count, object name).
   std::function<void(size_t, size_t, const std::string&)> progress;
@@ -43,9 +43,16 @@ struct SceneRender {
   ScenePhases phases;
 };
 
-// Diagnostics from building, plus one S120 error naming the object when an engine cannot run.
-std::optional<SceneRender> RenderScene(const Scene& scene, const RenderOptions& options,
-                                       engine::Session& session, Diagnostics* diags);
+// Why RenderScene returned nothing: the scene itself is bad (an input error), or an engine
+// cannot run one of its objects here (S120).
+enum class RenderFailure { kNone, kBadScene, kEngineRefused };
+
+// Diagnostics from building, plus one S120 error naming the object when an engine cannot run;
+// `failure` (optional) says which of the two stopped it.
+[[nodiscard]] std::optional<SceneRender> RenderScene(const Scene& scene,
+                                                     const RenderOptions& options,
+                                                     engine::Session& session, Diagnostics* diags,
+                                                     RenderFailure* failure = nullptr);
 
 // The same from jobs already built (a benchmark renders one build many times); `jobs` is
 // copied into the result. nullopt after an S120 error.
