@@ -41,6 +41,7 @@ struct GoldenFlags {
   std::string backend = "osmesa";
   std::string variant;  // update: write ref/variants/<name>/
   bool json = false;
+  bool strict = false;  // check: a differing stored stage fails instead of warning
 };
 
 struct Resolved {
@@ -122,6 +123,7 @@ int CheckCommand(const GoldenFlags& f) {
       golden::CheckOptions options;
       options.artifacts_dir = (fs::path(artifacts_root) / name).string();
       options.always_write_artifacts = !f.report.empty();
+      options.strict = f.strict;
       o = golden::CheckCase(*c, r.engine.value_or(c->engine), session, golden::ParseRunArgs,
                             options);
     }
@@ -175,10 +177,13 @@ int CheckCommand(const GoldenFlags& f) {
   if (f.json) {
     json cases = json::array();
     for (const golden::CaseOutcome& o : outcomes) cases.push_back(golden::OutcomeJson(o));
-    json summary{
-        {"cases", cases},  {"pass", passed},
-        {"warn", warned},  {"fail", failed},
-        {"error", errors}, {"report", report_page.empty() ? json(nullptr) : json(report_page)}};
+    json summary{{"cases", cases},
+                 {"strict", f.strict},
+                 {"pass", passed},
+                 {"warn", warned},
+                 {"fail", failed},
+                 {"error", errors},
+                 {"report", report_page.empty() ? json(nullptr) : json(report_page)}};
     fmt::print("{}\n", summary.dump(2));
   } else {
     fmt::print("golden check: {} case(s): {} pass, {} warn, {} fail, {} error{}\n", outcomes.size(),
@@ -275,6 +280,9 @@ void RegisterGoldenCommand(CLI::App& app, CliState& state) {
   AddCommonFlags(check, check_flags.get());
   check->add_option("--report", check_flags->report,
                     "Write an HTML page (DIR/index.html) with expected | actual | diff per case");
+  check->add_flag("--strict", check_flags->strict,
+                  "Every stored stage must match: a stage register that differs while the final "
+                  "images match fails (exit 1) instead of warning; use it in CI");
   check->callback([&state, check_flags] { state.exit_code = CheckCommand(*check_flags); });
 
   auto update_flags = std::make_shared<GoldenFlags>();

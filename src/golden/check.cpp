@@ -289,9 +289,10 @@ CaseOutcome CheckCase(const GoldenCase& c, engine::EngineKind engine_kind, engin
                     "check {} --engine multipass` for the first divergent stage",
                     o.engine, c.name));
   if (o.verdict == Verdict::kPass && (o.divergence || !stage_error.empty())) {
-    o.verdict = Verdict::kWarn;
+    o.verdict = options.strict ? Verdict::kFail : Verdict::kWarn;
     if (o.divergence)
       o.reasons.push_back("the final images match, but a stored stage register differs");
+    if (options.strict) o.reasons.push_back("--strict: every stored stage must match");
   }
 
   const bool write = !options.artifacts_dir.empty() &&

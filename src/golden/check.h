@@ -44,6 +44,9 @@ struct CheckOptions {
   // case).
   std::string artifacts_dir;
   bool always_write_artifacts = false;
+  // Every stored stage must match: a stage register that differs while the final images match
+  // fails instead of warning (`ps1x golden check --strict`, what CI runs).
+  bool strict = false;
 };
 
 struct CaseOutcome {

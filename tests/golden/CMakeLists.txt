@@ -20,7 +20,7 @@ foreach(_case_json ${_golden_cases})
   get_filename_component(_case_dir ${_case_json} DIRECTORY)
   get_filename_component(_case ${_case_dir} NAME)
   add_test(NAME golden.${_case}
-    COMMAND ps1x golden check ${_case} --root ${_golden_root} ${_golden_engine_args}
+    COMMAND ps1x golden check ${_case} --strict --root ${_golden_root} ${_golden_engine_args}
       --backend ${PS1X_GOLDEN_BACKEND}
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(golden.${_case} PROPERTIES LABELS golden TIMEOUT 120)
@@ -30,6 +30,11 @@ endforeach()
 add_test(NAME golden_cli.exit_codes
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli_exit_codes.sh $<TARGET_FILE:ps1x> ${PROJECT_SOURCE_DIR})
 set_tests_properties(golden_cli.exit_codes PROPERTIES LABELS golden TIMEOUT 120)
+
+# `golden check --strict`: a change visible only in a stage register fails.
+add_test(NAME golden_cli.strict
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/strict.sh $<TARGET_FILE:ps1x> ${PROJECT_SOURCE_DIR})
+set_tests_properties(golden_cli.strict PROPERTIES LABELS golden TIMEOUT 120)
 
 # The runner's unit tests (src/golden/*_test.cpp) parse case arguments with the `ps1x run`
 # parser, which lives in the ps1x executable's sources (golden/run_args.h): compile it in.
