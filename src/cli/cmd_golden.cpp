@@ -1,15 +1,14 @@
 // `ps1x golden check|update [CASE...]` (issue 8): golden-image tests of fixtures/golden/<case>/
 // (layout in golden/case.h, README "Golden tests").
 //   check: render each case, compare strictly, print pass / warn / FAIL per case; on a failure
-//     write the actual, difference and heatmap images (into --report DIR, or a temporary folder
-//     named in the output) and name the first divergent stage. Exit 0 all pass (warn counts as
+//     name the first divergent stage, and with --report DIR write the actual, difference and
+//     heatmap images. Exit 0 all pass (warn counts as
 //     pass), 1 any fail, 2 usage or input error (missing case, corrupt case.json, no reference).
 //   update: re-render and rewrite the references that changed, with provenance. Exit 1 if
 //     anything changed (so that an update is always reviewed), 0 if nothing did, 2 on errors.
 #include <fmt/format.h>
 #include <unistd.h>
 
-#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -42,6 +41,7 @@ struct GoldenFlags {
   std::string variant;  // update: write ref/variants/<name>/
   bool json = false;
   bool strict = false;  // check: a differing stored stage fails instead of warning
+  bool force = false;   // check: --report into an existing folder
 };
 
 struct Resolved {
@@ -93,17 +93,29 @@ class Progress {
   bool m_tty;
 };
 
-std::string ArtifactsRoot(const GoldenFlags& f) {
-  if (!f.report.empty()) return f.report;
-  // Chosen now, created only when a case fails (CheckCase creates it).
-  const auto stamp = std::chrono::system_clock::now().time_since_epoch().count();
-  return (fs::temp_directory_path() / fmt::format("ps1x-golden-{}-{}", getpid(), stamp)).string();
+// --report DIR: a new folder, or with --force an old report whose index.html and case folders
+// are removed first (so no case of an earlier run lingers). "" or a usage error line.
+std::string PrepareReport(const GoldenFlags& f) {
+  if (f.report.empty()) return {};
+  std::error_code ec;
+  if (!fs::exists(f.report, ec)) return {};
+  if (!fs::is_directory(f.report, ec))
+    return fmt::format("--report: expected a folder, found the file '{}'", f.report);
+  if (!f.force)
+    return fmt::format("--report: '{}' already exists (use --force to replace the report in it)",
+                       f.report);
+  for (const fs::directory_entry& e : fs::directory_iterator(f.report, ec)) {
+    if (!e.is_directory(ec) && e.path().filename() != "index.html") continue;
+    fs::remove_all(e.path(), ec);
+    if (ec) return fmt::format("--report: cannot remove '{}': {}", e.path().string(), ec.message());
+  }
+  return ec ? fmt::format("--report: cannot read '{}': {}", f.report, ec.message()) : "";
 }
 
 int CheckCommand(const GoldenFlags& f) {
   Resolved r;
   if (std::string why = Resolve(f, &r); !why.empty()) return UsageError(why);
-  const std::string artifacts_root = ArtifactsRoot(f);
+  if (std::string why = PrepareReport(f); !why.empty()) return UsageError(why);
   engine::Session session(r.backend);
   Progress progress;
   std::vector<golden::CaseOutcome> outcomes;
@@ -121,7 +133,8 @@ int CheckCommand(const GoldenFlags& f) {
       o.reasons = {why};
     } else {
       golden::CheckOptions options;
-      options.artifacts_dir = (fs::path(artifacts_root) / name).string();
+      // Images are written only into a report: without one a run leaves no files behind.
+      if (!f.report.empty()) options.artifacts_dir = (fs::path(f.report) / name).string();
       options.always_write_artifacts = !f.report.empty();
       options.strict = f.strict;
       o = golden::CheckCase(*c, r.engine.value_or(c->engine), session, golden::ParseRunArgs,
@@ -148,8 +161,8 @@ int CheckCommand(const GoldenFlags& f) {
                    variant);
         for (const std::string& line : o.reasons) fmt::print("      {}\n", line);
         if (o.divergence) fmt::print("      {}\n", golden::DescribeDivergence(*o.divergence));
-        if (!o.artifacts_dir.empty() && f.report.empty())
-          fmt::print("      images (actual, diff, heatmap) in {}\n", o.artifacts_dir);
+        if (f.report.empty())
+          fmt::print("      images (actual, diff, heatmap): rerun with --report DIR\n");
       }
     }
     outcomes.push_back(std::move(o));
@@ -279,7 +292,11 @@ void RegisterGoldenCommand(CLI::App& app, CliState& state) {
       "2 error)");
   AddCommonFlags(check, check_flags.get());
   check->add_option("--report", check_flags->report,
-                    "Write an HTML page (DIR/index.html) with expected | actual | diff per case");
+                    "Write an HTML page (DIR/index.html) with expected | actual | diff per case; "
+                    "an existing DIR needs --force");
+  check->add_flag("--force", check_flags->force,
+                  "Allow --report into an existing folder: its index.html and case folders are "
+                  "removed first");
   check->add_flag("--strict", check_flags->strict,
                   "Every stored stage must match: a stage register that differs while the final "
                   "images match fails (exit 1) instead of warning; use it in CI");

@@ -36,6 +36,11 @@ add_test(NAME golden_cli.strict
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/strict.sh $<TARGET_FILE:ps1x> ${PROJECT_SOURCE_DIR})
 set_tests_properties(golden_cli.strict PROPERTIES LABELS golden TIMEOUT 120)
 
+# `--report` over an existing folder needs --force; no temporary folders are left behind.
+add_test(NAME golden_cli.report_and_temp
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/report_and_temp.sh $<TARGET_FILE:ps1x> ${PROJECT_SOURCE_DIR})
+set_tests_properties(golden_cli.report_and_temp PROPERTIES LABELS golden TIMEOUT 120)
+
 # The runner's unit tests (src/golden/*_test.cpp) parse case arguments with the `ps1x run`
 # parser, which lives in the ps1x executable's sources (golden/run_args.h): compile it in.
 if(TARGET ps1x_golden_test)
