@@ -4,7 +4,8 @@
 //     name the first divergent stage, and with --report DIR write the actual, difference and
 //     heatmap images. Exit 0 all pass (warn counts as
 //     pass), 1 any fail, 2 usage or input error (missing case, corrupt case.json, no reference).
-//   update: re-render and rewrite the references that changed, with provenance. Exit 1 if
+//   update: re-render on the reference engine (or --engine; a change from the recorded engine
+//     needs --change-engine) and rewrite the references that changed, with provenance. Exit 1 if
 //     anything changed (so that an update is always reviewed), 0 if nothing did, 2 on errors.
 #include <fmt/format.h>
 #include <unistd.h>
@@ -40,8 +41,9 @@ struct GoldenFlags {
   std::string backend = "osmesa";
   std::string variant;  // update: write ref/variants/<name>/
   bool json = false;
-  bool strict = false;  // check: a differing stored stage fails instead of warning
-  bool force = false;   // check: --report into an existing folder
+  bool strict = false;         // check: a differing stored stage fails instead of warning
+  bool force = false;          // check: --report into an existing folder
+  bool change_engine = false;  // update: allow --engine to differ from the recorded one
 };
 
 struct Resolved {
@@ -151,6 +153,13 @@ int CheckCommand(const GoldenFlags& f) {
       ++passed;
     }
     if (!f.json) {
+      if (!o.stale_inputs.empty()) {
+        fmt::print(
+            "stale {}: its inputs changed since the references were made (`ps1x golden "
+            "update {}` once the change is reviewed):\n",
+            name, name);
+        for (const std::string& line : o.stale_inputs) fmt::print("      {}\n", line);
+      }
       const std::string variant = o.variant.empty() ? "" : fmt::format(", variant {}", o.variant);
       if (o.input_error) {
         fmt::print("error {}: {}\n", name, o.error);
@@ -207,9 +216,28 @@ int CheckCommand(const GoldenFlags& f) {
   return failed > 0 ? kExitCheckFailed : kExitOk;
 }
 
-int UpdateCommand(const GoldenFlags& f) {
+// The engine that makes a case's references: --engine, else the reference engine. A change
+// from the engine recorded in provenance.json needs --change-engine. "" or why not.
+std::string UpdateEngine(const golden::GoldenCase& c, const GoldenFlags& f, const Resolved& r,
+                         engine::EngineKind* kind) {
+  *kind = r.engine.value_or(engine::EngineKind::kReference);
+  std::string why;
+  std::optional<json> prov = golden::ReadProvenance(golden::ReferenceDir(c, f.variant), &why);
+  if (!why.empty()) return why;
+  const std::string recorded = prov ? prov->value("engine", "") : "";
+  const std::string now(engine::EngineName(*kind));
+  if (recorded.empty() || recorded == now || f.change_engine) return {};
+  return fmt::format(
+      "its references were made by the {} engine (provenance.json); pass --engine {} to keep it, "
+      "or --engine {} --change-engine to make them with {}",
+      recorded, recorded, now, now);
+}
+
+int UpdateCommand(const GoldenFlags& f, const std::vector<std::string>& argv) {
   Resolved r;
   if (std::string why = Resolve(f, &r); !why.empty()) return UsageError(why);
+  if (f.change_engine && !r.engine)
+    return UsageError("--change-engine: expected --engine naming the new engine");
   engine::Session session(r.backend);
   Progress progress;
   json rows = json::array();
@@ -222,20 +250,16 @@ int UpdateCommand(const GoldenFlags& f) {
     std::optional<golden::CaseRender> render;
     engine::EngineKind kind = engine::EngineKind::kReference;
     bool input_error = false;
-    if (c) {
-      kind = r.engine.value_or(c->engine);
+    if (c && (why = UpdateEngine(*c, f, r, &kind)).empty())
       render = golden::RenderCase(*c, kind, session, golden::ParseRunArgs, &why, &input_error);
-    }
     std::optional<golden::UpdateResult> u;
     if (render) {
       golden::Provenance p;
       p.ps1x_version = PS1X_VERSION;
       p.backend = std::string(engine::BackendName(r.backend));
       p.renderer = session.RendererDescription();
-      p.command =
-          fmt::format("ps1x golden update {} --engine {}{}{}", name, engine::EngineName(kind),
-                      kind == engine::EngineKind::kReference ? "" : " --backend " + p.backend,
-                      f.variant.empty() ? "" : " --variant " + f.variant);
+      p.command = golden::ShellJoin(argv);
+      p.git_commit = golden::GitCommit(c->dir);
       u = golden::UpdateReferences(*c, f.variant, *render, kind, p, &why);
     }
     progress.Clear();
@@ -268,12 +292,15 @@ int UpdateCommand(const GoldenFlags& f) {
   return changed > 0 ? kExitCheckFailed : kExitOk;
 }
 
-void AddCommonFlags(CLI::App* cmd, GoldenFlags* f) {
+void AddCommonFlags(CLI::App* cmd, GoldenFlags* f, bool update) {
   cmd->add_option("cases", f->cases, "Case names (folders of --root); default: every case");
   cmd->add_option("--root", f->root, "Folder of golden cases (default fixtures/golden)");
   cmd->add_option("--engine", f->engine,
-                  "reference | multipass | fused: overrides each case's engine (default: the "
-                  "case's, multipass unless it says otherwise)");
+                  update ? "reference | multipass | fused: the engine that makes the references "
+                           "(default reference, the CPU oracle; a change from the recorded engine "
+                           "needs --change-engine)"
+                         : "reference | multipass | fused: overrides each case's engine (default: "
+                           "the case's, multipass unless it says otherwise)");
   cmd->add_option("--backend", f->backend, "GL backend of the GL engines: osmesa | egl");
   cmd->add_flag("--json", f->json, "Print a machine-readable JSON summary");
 }
@@ -290,7 +317,7 @@ void RegisterGoldenCommand(CLI::App& app, CliState& state) {
       "check",
       "Render each case and compare strictly with its references (exit 0 pass, 1 fail, "
       "2 error)");
-  AddCommonFlags(check, check_flags.get());
+  AddCommonFlags(check, check_flags.get(), false);
   check->add_option("--report", check_flags->report,
                     "Write an HTML page (DIR/index.html) with expected | actual | diff per case; "
                     "an existing DIR needs --force");
@@ -307,11 +334,15 @@ void RegisterGoldenCommand(CLI::App& app, CliState& state) {
       "update",
       "Re-render and rewrite changed references with provenance (exit 1 if anything "
       "changed: review it)");
-  AddCommonFlags(update, update_flags.get());
+  AddCommonFlags(update, update_flags.get(), true);
   update->add_option("--variant", update_flags->variant,
                      "Write ref/variants/NAME instead of ref/ (only where measured differences "
                      "need a per-backend reference)");
-  update->callback([&state, update_flags] { state.exit_code = UpdateCommand(*update_flags); });
+  update->add_flag("--change-engine", update_flags->change_engine,
+                   "Allow --engine to differ from the engine recorded in the case's "
+                   "provenance.json (without it such an update is refused)");
+  update->callback(
+      [&state, update_flags] { state.exit_code = UpdateCommand(*update_flags, state.argv); });
 }
 
 }  // namespace ps1x::cli

@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 #include <string>
+#include <vector>
 
 #include "common/exit_code.h"
 
@@ -11,6 +12,7 @@ namespace ps1x::cli {
 
 struct CliState {
   int exit_code = kExitOk;
+  std::vector<std::string> argv;  // the command line as typed (golden provenance records it)
 };
 
 // Each subcommand file defines one registrar that adds its CLI::App subcommand and sets a

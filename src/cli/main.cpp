@@ -26,6 +26,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.fallthrough(false);
   CliState state;
+  state.argv.assign(argv, argv + argc);
 #define PS1X_COMMAND(fn) fn(app, state);
 #include "cli/commands.def"
 #undef PS1X_COMMAND

@@ -56,6 +56,13 @@ struct GoldenCase {
   bool exact() const;
 };
 
+// A file a render reads (its content hash goes into provenance.json): role "shader", "scene",
+// "texture" or "profile", and the path as resolved.
+struct InputFile {
+  std::string role;
+  std::string path;
+};
+
 // What `ps1x run` flags turn into (cli/run_options.h RunOptions, minus the outputs): the golden
 // module cannot link the CLI, so the CLI (and the tests) hand in the very parser `ps1x run`
 // uses, through RunArgsParser (golden/run_args.h).
@@ -65,6 +72,7 @@ struct RunSetup {
   int width = 0, height = 0;
   ShaderInputs inputs;  // pixels left empty; fill_pixels fills the planes the shader reads
   std::function<void(unsigned color_mask, unsigned texcoord_mask, PixelInputs*)> fill_pixels;
+  std::vector<InputFile> files;  // texture files and a profile .json the flags name
 };
 
 // (shader path, args, case folder for relative paths, out) -> "" or a one-line reason.

@@ -105,6 +105,17 @@ std::string Join(const std::vector<std::string>& v, const char* sep) {
   return s;
 }
 
+// The stale inputs of the default reference (see CaseOutcome::stale_inputs); a provenance that
+// cannot be read or an input that cannot be hashed is one line too.
+std::vector<std::string> StaleReference(const GoldenCase& c, const CaseRender& r) {
+  std::string why;
+  std::optional<json> recorded = ReadProvenance(ReferenceDir(c, ""), &why);
+  if (!recorded) return why.empty() ? std::vector<std::string>{} : std::vector<std::string>{why};
+  std::optional<json> now = InputHashes(c, r, &why);
+  if (!now) return {why};
+  return StaleInputs(*recorded, *now);
+}
+
 }  // namespace
 
 std::string DescribeDivergence(const StageDivergence& d) {
@@ -247,6 +258,7 @@ CaseOutcome CheckCase(const GoldenCase& c, engine::EngineKind engine_kind, engin
     return o;
   }
   o.milliseconds = render->milliseconds;
+  o.stale_inputs = StaleReference(c, *render);
 
   ReferenceComparison best = CompareWithReference(*render, ReferenceDir(c, ""), c.thresholds);
   if (best.missing || !best.error.empty()) {
@@ -355,6 +367,8 @@ json OutcomeJson(const CaseOutcome& o) {
          {"thresholds", ThresholdsJson(o.thresholds)},
          {"tolerance_reason", o.tolerance_reason},
          {"reasons", o.reasons},
+         {"stale", !o.stale_inputs.empty()},
+         {"stale_inputs", o.stale_inputs},
          {"milliseconds", o.milliseconds}};
   if (o.error.empty()) j["final_exr"] = CompareResultJson(o.exact);
   if (o.unorm8) j["final_png"] = CompareResultJson(*o.unorm8);

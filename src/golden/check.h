@@ -64,6 +64,9 @@ struct CaseOutcome {
   CompareThresholds thresholds;
   std::string tolerance_reason;
   std::optional<StageDivergence> divergence;
+  // The inputs (shader, scene, textures, profile) whose SHA-1 differs from what the reference's
+  // provenance.json records, one line each: the reference is stale. Checked before comparing.
+  std::vector<std::string> stale_inputs;
   std::vector<std::string> reasons;  // why not pass, one line each
   // Artifacts (absolute or as given); empty when not written.
   std::string artifacts_dir, expected_png, actual_exr, actual_png, diff_png, heatmap_png;

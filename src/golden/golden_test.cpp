@@ -3,6 +3,7 @@
 // one rounding per instruction, nearest with ties up on nv2x, range [-256, 255] counts), or from
 // values the test itself planted in a reference - never from the runner's output.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -414,6 +415,39 @@ TEST(GoldenFixtures, EveryStoredCaseLoads) {
       EXPECT_TRUE(fs::exists(fs::path(c->dir) / kRefDir / kFinalExr)) << n;
     }
   }
+}
+
+// FIPS 180-4's SHA-1 examples (appendix A: "abc"; the empty message is the standard's other
+// well-known value), through a file as provenance.json hashes inputs.
+TEST(GoldenProvenance, FileSha1_MatchesTheStandardsTestVectors) {
+  const fs::path dir = fs::temp_directory_path() / ("ps1x_sha1_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::pair<const char*, const char*> vectors[] = {
+      {"abc", "a9993e364706816aba3e25717850c26c9cd0d89d"},
+      {"", "da39a3ee5e6b4b0d3255bfef95601890afd80709"},
+      {"abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq",
+       "84983e441c3bd26ebaae4aa1f95129e5e54670f1"}};
+  for (const auto& [text, sha] : vectors) {
+    const std::string path = (dir / "in.txt").string();
+    std::ofstream(path, std::ios::binary) << text;
+    std::string why;
+    std::optional<std::string> got = FileSha1(path, &why);
+    ASSERT_TRUE(got) << why;
+    EXPECT_EQ(*got, sha) << "'" << text << "'";
+  }
+  std::string why;
+  EXPECT_FALSE(FileSha1((dir / "missing").string(), &why));
+  EXPECT_NE(why.find("missing"), std::string::npos);
+  fs::remove_all(dir);
+}
+
+// POSIX shell quoting, derived by hand: plain words stay, anything else is single-quoted with
+// each ' written as '\''.
+TEST(GoldenProvenance, ShellJoin_QuotesWhatAShellWouldSplitOrExpand) {
+  EXPECT_EQ(ShellJoin({"ps1x", "golden", "update", "pow", "--root", "a/b-c_d.e"}),
+            "ps1x golden update pow --root a/b-c_d.e");
+  EXPECT_EQ(ShellJoin({"ps1x", "my golden", "", "it's", "$HOME", "a*"}),
+            "ps1x 'my golden' '' 'it'\\''s' '$HOME' 'a*'");
 }
 
 }  // namespace

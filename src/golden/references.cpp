@@ -1,13 +1,21 @@
 #include "golden/references.h"
 
+#include <OpenImageIO/hash.h>
 #include <OpenImageIO/imageio.h>
+#include <fcntl.h>
 #include <fmt/format.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <ctime>
 #include <filesystem>
+#include <fstream>
+#include <map>
 #include <set>
 #include <system_error>
 
@@ -187,8 +195,135 @@ std::string UtcNow() {
   return buf;
 }
 
+std::optional<std::string> FileSha1(const std::string& path, std::string* reason) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    *reason = fmt::format("cannot read '{}'", path);
+    return std::nullopt;
+  }
+  OIIO::SHA1 sha;
+  std::vector<char> buf(1 << 16);
+  while (in) {
+    in.read(buf.data(), static_cast<std::streamsize>(buf.size()));
+    if (in.gcount() > 0) sha.append(buf.data(), static_cast<size_t>(in.gcount()));
+  }
+  if (in.bad()) {
+    *reason = fmt::format("cannot read '{}'", path);
+    return std::nullopt;
+  }
+  OIIO::SHA1::Hash h;
+  sha.gethash(h);
+  std::string hex;
+  for (unsigned char b : h.hash) hex += fmt::format("{:02x}", b);
+  return hex;
+}
+
+std::optional<json> InputHashes(const GoldenCase& c, const CaseRender& r, std::string* reason) {
+  json out = json::array();
+  for (const InputFile& f : r.inputs) {
+    std::optional<std::string> sha = FileSha1(f.path, reason);
+    if (!sha) return std::nullopt;
+    out.push_back(json{{"role", f.role},
+                       {"path", fs::path(f.path).lexically_relative(c.dir).generic_string()},
+                       {"sha1", *sha}});
+  }
+  return out;
+}
+
+std::string GitCommit(const std::string& dir) {
+  int fds[2];
+  if (pipe(fds) != 0) return {};
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_adddup2(&actions, fds[1], STDOUT_FILENO);
+  posix_spawn_file_actions_addclose(&actions, fds[0]);
+  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
+  std::string d = dir;
+  const char* argv[] = {"git", "-C", d.c_str(), "rev-parse", "--verify", "HEAD", nullptr};
+  pid_t pid = -1;
+  const int rc =
+      posix_spawnp(&pid, "git", &actions, nullptr, const_cast<char* const*>(argv), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  close(fds[1]);
+  std::string out;
+  char buf[256];
+  ssize_t n = 0;
+  while (rc == 0 && (n = read(fds[0], buf, sizeof buf)) > 0 && out.size() < 4096)
+    out.append(buf, static_cast<size_t>(n));
+  close(fds[0]);
+  int status = 0;
+  if (rc != 0 || waitpid(pid, &status, 0) != pid || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    return {};
+  while (!out.empty() && (out.back() == '\n' || out.back() == '\r')) out.pop_back();
+  const bool hex = out.size() >= 40 && std::all_of(out.begin(), out.end(), [](char ch) {
+                     return std::isxdigit(static_cast<unsigned char>(ch)) != 0;
+                   });
+  return hex ? out : std::string();
+}
+
+std::string ShellJoin(const std::vector<std::string>& argv) {
+  static const std::string kPlain =
+      "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_@%+=:,./-";
+  std::string s;
+  for (const std::string& a : argv) {
+    if (!s.empty()) s += ' ';
+    if (!a.empty() && a.find_first_not_of(kPlain) == std::string::npos) {
+      s += a;
+      continue;
+    }
+    s += '\'';
+    for (char ch : a) s += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+    s += '\'';
+  }
+  return s;
+}
+
+std::optional<json> ReadProvenance(const std::string& ref_dir, std::string* reason) {
+  reason->clear();
+  const std::string path = (fs::path(ref_dir) / kProvenanceFile).string();
+  std::error_code ec;
+  if (!fs::exists(path, ec)) return std::nullopt;
+  std::string text, why;
+  if (!ReadFileLimited(path, kMaxJsonBytes, &text, &why)) {
+    *reason = why;
+    return std::nullopt;
+  }
+  json j = json::parse(text, nullptr, false);
+  if (j.is_discarded() || !j.is_object()) {
+    *reason = fmt::format("{}: expected a JSON object", path);
+    return std::nullopt;
+  }
+  return j;
+}
+
+std::vector<std::string> StaleInputs(const json& recorded, const json& now) {
+  if (!recorded.contains("inputs") || !recorded["inputs"].is_array())
+    return {"provenance.json records no input hashes (references made before ps1x recorded them)"};
+  auto key = [](const json& row) {
+    return row.is_object() ? row.value("role", "") + " " + row.value("path", "") : row.dump();
+  };
+  std::map<std::string, std::string> old_hash;
+  for (const json& row : recorded["inputs"])
+    old_hash[key(row)] = row.is_object() ? row.value("sha1", "") : "";
+  std::vector<std::string> out;
+  for (const json& row : now) {
+    auto it = old_hash.find(key(row));
+    if (it == old_hash.end()) {
+      out.push_back(fmt::format("{}: not an input when the references were made", key(row)));
+    } else if (it->second != row.value("sha1", "")) {
+      out.push_back(fmt::format("{}: changed (sha1 {} recorded, {} now)", key(row), it->second,
+                                row.value("sha1", "")));
+    }
+    if (it != old_hash.end()) old_hash.erase(it);
+  }
+  for (const auto& [k, sha] : old_hash)
+    out.push_back(fmt::format("{}: an input when the references were made, not now", k));
+  return out;
+}
+
 json ProvenanceJson(const GoldenCase& c, const CaseRender& r, engine::EngineKind kind,
-                    const Provenance& p) {
+                    const Provenance& p, const json& inputs) {
   const bool gl = kind != engine::EngineKind::kReference;
   json profiles = json::array();
   std::set<std::string> seen;
@@ -212,7 +347,9 @@ json ProvenanceJson(const GoldenCase& c, const CaseRender& r, engine::EngineKind
       {"height", r.exact.height},
       {"stage_dumps", r.stages.size()},
       {"date", p.date.empty() ? UtcNow() : p.date},
-      {"command", p.command}};
+      {"command", p.command},
+      {"git_commit", p.git_commit.empty() ? json(nullptr) : json(p.git_commit)},
+      {"inputs", inputs}};
 }
 
 std::optional<UpdateResult> UpdateReferences(const GoldenCase& c, const std::string& variant,
@@ -301,13 +438,24 @@ std::optional<UpdateResult> UpdateReferences(const GoldenCase& c, const std::str
     if (r.stages.empty()) fs::remove(stages_dir, ec);
   }
 
-  // Provenance follows the images: rewritten when anything else changed or when missing.
+  // Provenance follows the images: rewritten when anything else changed, when missing, and when
+  // the inputs' hashes or the engine it records are not this update's (images unchanged).
   const std::string prov_path = (dir / kProvenanceFile).string();
+  std::optional<json> inputs = InputHashes(c, r, reason);
+  if (!inputs) return std::nullopt;
+  std::string why;
+  std::optional<json> old_prov = ReadProvenance(out.ref_dir, &why);
+  const bool stale = !old_prov || !StaleInputs(*old_prov, *inputs).empty();
+  const bool engine_changed = old_prov && old_prov->value("engine", "") != engine::EngineName(kind);
   out.changed = !out.changes.empty();
-  if (out.changed || !fs::exists(prov_path, ec)) {
-    if (!out.changed) out.changes.push_back(fmt::format("new {}", kProvenanceFile));
+  if (out.changed || stale || engine_changed) {
+    if (!out.changed)
+      out.changes.push_back(!old_prov ? fmt::format("new {}", kProvenanceFile)
+                                      : fmt::format("changed {} ({})", kProvenanceFile,
+                                                    stale ? "input hashes" : "engine"));
     out.changed = true;
-    std::string w = WriteFileAtomic(prov_path, ProvenanceJson(c, r, kind, p).dump(2) + "\n");
+    std::string w =
+        WriteFileAtomic(prov_path, ProvenanceJson(c, r, kind, p, *inputs).dump(2) + "\n");
     if (!w.empty()) {
       *reason = w;
       return std::nullopt;

@@ -9,6 +9,7 @@
 #include "asm/parser.h"
 #include "asm/printer.h"
 #include "common/atomic_file.h"
+#include "profile/profile.h"
 #include "reference/interpreter.h"
 #include "scene/render.h"
 #include "scene/scene.h"
@@ -164,9 +165,40 @@ std::optional<CaseRender> RenderRun(const GoldenCase& c, engine::EngineKind kind
     AddStages(
         run, program, -1, "", "", [](size_t) { return true; }, &r.stages);
   r.profiles = {profile->name};
+  r.inputs = {{"shader", setup.shader}};
+  r.inputs.insert(r.inputs.end(), setup.files.begin(), setup.files.end());
   r.version = VersionText(program.version);
   r.milliseconds = out->milliseconds;
   return r;
+}
+
+// The files a scene reads: itself, shader and texture files (relative to the scene file, as
+// scene/build.cpp resolves them) and profile .json files.
+std::vector<InputFile> SceneInputs(const scene::Scene& sc) {
+  std::vector<InputFile> out = {{"scene", sc.file}};
+  auto resolve = [&](const std::string& p) {
+    return fs::path(p).is_absolute()
+               ? p
+               : (fs::path(sc.file).parent_path() / p).lexically_normal().string();
+  };
+  auto add = [&](const std::string& role, const std::string& path) {
+    for (const InputFile& f : out)
+      if (f.role == role && f.path == path) return;
+    out.push_back({role, path});
+  };
+  auto profile = [&](const std::string& name) {
+    if (FindBuiltinProfile(name) == nullptr) add("profile", name);
+  };
+  profile(sc.profile);
+  for (const scene::Object& o : sc.objects) {
+    if (o.profile) profile(*o.profile);
+    const scene::Material& m = o.material;
+    if (!m.shader.empty()) add("shader", resolve(m.shader));
+    for (const scene::TextureSpec* t :
+         {&m.exponent_map, &m.normal_map, &m.diffuse_map, &m.specular_map})
+      if (t->kind == scene::TextureSpec::Kind::kFile) add("texture", resolve(t->file));
+  }
+  return out;
 }
 
 std::optional<CaseRender> RenderSceneCase(const GoldenCase& c, engine::EngineKind kind,
@@ -235,6 +267,7 @@ std::optional<CaseRender> RenderSceneCase(const GoldenCase& c, engine::EngineKin
         [&](size_t i) { return i < jobs.owner.size() && jobs.owner[i] == object; }, &r.stages);
   }
   r.milliseconds = sr->milliseconds;
+  r.inputs = SceneInputs(*sc);
   return r;
 }
 

@@ -32,6 +32,7 @@ struct CaseRender {
   std::vector<std::string> profiles;  // profile names used (one per run; per object for scenes)
   std::string version;                // "ps.1.1" (run cases)
   double milliseconds = 0;            // engine time
+  std::vector<InputFile> inputs;      // every file the render read: shader or scene first
 };
 
 // Renders `c` with `engine_kind` through `session`. nullopt and a one-line reason when the

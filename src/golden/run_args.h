@@ -56,8 +56,15 @@ inline std::string ParseRunArgs(const std::string& shader, const std::vector<std
     const std::string value = t.substr(eq + 1);
     if (!value.empty() && !IsProceduralSpec(value)) t = t.substr(0, eq + 1) + resolve(value);
   }
-  if (!flags.profile.empty() && FindBuiltinProfile(flags.profile) == nullptr)
+  if (!flags.profile.empty() && FindBuiltinProfile(flags.profile) == nullptr) {
     flags.profile = resolve(flags.profile);
+    out->files.push_back({"profile", flags.profile});
+  }
+  for (const std::string& t : flags.textures) {
+    const size_t eq = t.find('=');
+    if (eq != std::string::npos && !IsProceduralSpec(t.substr(eq + 1)))
+      out->files.push_back({"texture", t.substr(eq + 1)});
+  }
   cli::RunOptions o;
   if (std::string why = cli::ParseRunFlags(flags, &o); !why.empty()) return why;
   out->shader = o.shader;

@@ -41,6 +41,12 @@ add_test(NAME golden_cli.report_and_temp
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/report_and_temp.sh $<TARGET_FILE:ps1x> ${PROJECT_SOURCE_DIR})
 set_tests_properties(golden_cli.report_and_temp PROPERTIES LABELS golden TIMEOUT 120)
 
+# update's engine (reference by default, --change-engine) and provenance (command, commit,
+# input hashes checked against sha1sum); check names stale inputs.
+add_test(NAME golden_cli.provenance
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/provenance.sh $<TARGET_FILE:ps1x> ${PROJECT_SOURCE_DIR})
+set_tests_properties(golden_cli.provenance PROPERTIES LABELS golden TIMEOUT 120)
+
 # The runner's unit tests (src/golden/*_test.cpp) parse case arguments with the `ps1x run`
 # parser, which lives in the ps1x executable's sources (golden/run_args.h): compile it in.
 if(TARGET ps1x_golden_test)
