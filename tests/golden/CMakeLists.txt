@@ -26,26 +26,21 @@ foreach(_case_json ${_golden_cases})
   set_tests_properties(golden.${_case} PROPERTIES LABELS golden TIMEOUT 120)
 endforeach()
 
-# The command's exit codes (0 pass, 1 fail or changed, 2 input error) on a copy of one case.
-add_test(NAME golden_cli.exit_codes
-  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli_exit_codes.sh $<TARGET_FILE:ps1x> ${PROJECT_SOURCE_DIR})
-set_tests_properties(golden_cli.exit_codes PROPERTIES LABELS golden TIMEOUT 120)
-
-# `golden check --strict`: a change visible only in a stage register fails.
-add_test(NAME golden_cli.strict
-  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/strict.sh $<TARGET_FILE:ps1x> ${PROJECT_SOURCE_DIR})
-set_tests_properties(golden_cli.strict PROPERTIES LABELS golden TIMEOUT 120)
-
-# `--report` over an existing folder needs --force; no temporary folders are left behind.
-add_test(NAME golden_cli.report_and_temp
-  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/report_and_temp.sh $<TARGET_FILE:ps1x> ${PROJECT_SOURCE_DIR})
-set_tests_properties(golden_cli.report_and_temp PROPERTIES LABELS golden TIMEOUT 120)
-
-# update's engine (reference by default, --change-engine) and provenance (command, commit,
-# input hashes checked against sha1sum); check names stale inputs.
-add_test(NAME golden_cli.provenance
-  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/provenance.sh $<TARGET_FILE:ps1x> ${PROJECT_SOURCE_DIR})
-set_tests_properties(golden_cli.provenance PROPERTIES LABELS golden TIMEOUT 120)
+# The command on copies of stored cases (each script's header says what it checks):
+#   exit_codes       0 pass, 1 fail or changed, 2 input error;
+#   strict           `check --strict`: a change visible only in a stage register fails;
+#   report_and_temp  `--report` over an existing folder needs --force; no temporary folders left;
+#   provenance       update's engine (reference by default, --change-engine), the recorded
+#                    command, commit and input hashes (against sha1sum), stale inputs.
+foreach(_script exit_codes strict report_and_temp provenance)
+  set(_file ${_script})
+  if(_script STREQUAL "exit_codes")
+    set(_file cli_exit_codes)
+  endif()
+  add_test(NAME golden_cli.${_script}
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/${_file}.sh $<TARGET_FILE:ps1x> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(golden_cli.${_script} PROPERTIES LABELS golden TIMEOUT 120)
+endforeach()
 
 # The runner's unit tests (src/golden/*_test.cpp) parse case arguments with the `ps1x run`
 # parser, which lives in the ps1x executable's sources (golden/run_args.h): compile it in.

@@ -10,17 +10,7 @@ mkdir -p "$TMP/golden" "$TMP/shaders"
 cp "$SRC/fixtures/shaders/pow_m8.psh" "$TMP/shaders/"
 cp -r "$SRC/fixtures/golden/pow_m8_nv2x" "$TMP/golden/pow"
 R="--root $TMP/golden --engine reference"
-fail=0
-expect() {  # expect CODE DESCRIPTION COMMAND...
-  code=$1; what=$2; shift 2
-  "$@" >"$TMP/out.txt" 2>&1
-  got=$?
-  if [ "$got" -ne "$code" ]; then
-    echo "FAILED: $what: expected exit $code, got $got"; cat "$TMP/out.txt"; fail=1
-  else
-    echo "ok: $what (exit $got)"
-  fi
-}
+. "$(dirname "$0")/expect.sh"
 expect 0 "stored case passes" "$PS1X" golden check pow $R
 # Break one instruction modifier (the second squaring's _x4 -> _x2).
 sed 's/^mul_x4 r0, r0, r0           ; squaring 2 of 3/mul_x2 r0, r0, r0/' "$SRC/fixtures/shaders/pow_m8.psh" >"$TMP/shaders/pow_m8.psh"

@@ -17,17 +17,7 @@ cp -r "$SRC/fixtures/golden/pow_m8_nv2x" "$ROOT/pow"
 cp "$SRC/fixtures/golden/pow_m8_nv2x/ref/final.png" "$ROOT/pow/tex.png"
 sed 's/"0=ramp"/"0=tex.png"/' "$SRC/fixtures/golden/pow_m8_nv2x/case.json" >"$ROOT/pow/case.json"
 PROV="$ROOT/pow/ref/provenance.json"
-fail=0
-expect() {  # expect CODE DESCRIPTION COMMAND...
-  code=$1; what=$2; shift 2
-  "$@" >"$TMP/out.txt" 2>&1
-  got=$?
-  if [ "$got" -ne "$code" ]; then
-    echo "FAILED: $what: expected exit $code, got $got"; cat "$TMP/out.txt"; fail=1
-  else
-    echo "ok: $what (exit $got)"
-  fi
-}
+. "$(dirname "$0")/expect.sh"
 has() {  # has FILE TEXT DESCRIPTION
   grep -qF -- "$2" "$1" || { echo "FAILED: $3: expected $2 in $1"; cat "$1"; fail=1; }
 }

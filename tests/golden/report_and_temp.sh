@@ -13,17 +13,7 @@ export TMPDIR="$TMP/tmp"
 cp "$SRC/fixtures/shaders/pow_m8.psh" "$TMP/shaders/"
 cp -r "$SRC/fixtures/golden/pow_m8_nv2x" "$TMP/golden/pow"
 R="--root $TMP/golden --engine reference"
-fail=0
-expect() {  # expect CODE DESCRIPTION COMMAND...
-  code=$1; what=$2; shift 2
-  "$@" >"$TMP/out.txt" 2>&1
-  got=$?
-  if [ "$got" -ne "$code" ]; then
-    echo "FAILED: $what: expected exit $code, got $got"; cat "$TMP/out.txt"; fail=1
-  else
-    echo "ok: $what (exit $got)"
-  fi
-}
+. "$(dirname "$0")/expect.sh"
 temp_folders() { find "$TMPDIR" -maxdepth 1 -name 'ps1x-golden-*' | wc -l; }
 
 # An old report holding a case that no longer exists.

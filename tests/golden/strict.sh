@@ -19,17 +19,7 @@ set_c0() {
   grep -q "^def c0, $1, $1, $1, $1\$" "$TMP/shaders/ps14_dependent_read.psh" || { echo "FAILED: could not set c0 to $1"; exit 1; }
 }
 R="--root $TMP/golden --engine reference"
-fail=0
-expect() {  # expect CODE DESCRIPTION COMMAND...
-  code=$1; what=$2; shift 2
-  "$@" >"$TMP/out.txt" 2>&1
-  got=$?
-  if [ "$got" -ne "$code" ]; then
-    echo "FAILED: $what: expected exit $code, got $got"; cat "$TMP/out.txt"; fail=1
-  else
-    echo "ok: $what (exit $got)"
-  fi
-}
+. "$(dirname "$0")/expect.sh"
 set_c0 0.126
 expect 1 "references made with c0 = 0.126" "$PS1X" golden update case $R
 expect 0 "check --strict passes on the same shader" "$PS1X" golden check case $R --strict
