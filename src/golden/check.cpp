@@ -105,6 +105,17 @@ std::string Join(const std::vector<std::string>& v, const char* sep) {
   return s;
 }
 
+// The stale inputs of the default reference (see CaseOutcome::stale_inputs); a provenance that
+// cannot be read or an input that cannot be hashed is one line too.
+std::vector<std::string> StaleReference(const GoldenCase& c, const CaseRender& r) {
+  std::string why;
+  std::optional<json> recorded = ReadProvenance(ReferenceDir(c, ""), &why);
+  if (!recorded) return why.empty() ? std::vector<std::string>{} : std::vector<std::string>{why};
+  std::optional<json> now = InputHashes(c, r, &why);
+  if (!now) return {why};
+  return StaleInputs(*recorded, *now);
+}
+
 }  // namespace
 
 std::string DescribeDivergence(const StageDivergence& d) {
@@ -247,6 +258,7 @@ CaseOutcome CheckCase(const GoldenCase& c, Engine engine_kind, engine::Session& 
     return o;
   }
   o.milliseconds = render->milliseconds;
+  o.stale_inputs = StaleReference(c, *render);
 
   ReferenceComparison best = CompareWithReference(*render, ReferenceDir(c, ""), c.thresholds);
   if (best.missing || !best.error.empty()) {
@@ -289,9 +301,10 @@ CaseOutcome CheckCase(const GoldenCase& c, Engine engine_kind, engine::Session& 
                     "check {} --engine multipass` for the first divergent stage",
                     o.engine, c.name));
   if (o.verdict == Verdict::kPass && (o.divergence || !stage_error.empty())) {
-    o.verdict = Verdict::kWarn;
+    o.verdict = options.strict ? Verdict::kFail : Verdict::kWarn;
     if (o.divergence)
       o.reasons.push_back("the final images match, but a stored stage register differs");
+    if (options.strict) o.reasons.push_back("--strict: every stored stage must match");
   }
 
   const bool write = !options.artifacts_dir.empty() &&
@@ -354,6 +367,8 @@ json OutcomeJson(const CaseOutcome& o) {
          {"thresholds", ThresholdsJson(o.thresholds)},
          {"tolerance_reason", o.tolerance_reason},
          {"reasons", o.reasons},
+         {"stale", !o.stale_inputs.empty()},
+         {"stale_inputs", o.stale_inputs},
          {"milliseconds", o.milliseconds}};
   if (o.error.empty()) j["final_exr"] = CompareResultJson(o.exact);
   if (o.unorm8) j["final_png"] = CompareResultJson(*o.unorm8);

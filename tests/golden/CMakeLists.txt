@@ -20,13 +20,24 @@ foreach(_case_json ${_golden_cases})
   get_filename_component(_case_dir ${_case_json} DIRECTORY)
   get_filename_component(_case ${_case_dir} NAME)
   add_test(NAME golden.${_case}
-    COMMAND ps1x golden check ${_case} --root ${_golden_root} ${_golden_engine_args}
+    COMMAND ps1x golden check ${_case} --strict --root ${_golden_root} ${_golden_engine_args}
       --backend ${PS1X_GOLDEN_BACKEND}
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(golden.${_case} PROPERTIES LABELS golden TIMEOUT 120)
 endforeach()
 
-# The command's exit codes (0 pass, 1 fail or changed, 2 input error) on a copy of one case.
-add_test(NAME golden_cli.exit_codes
-  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli_exit_codes.sh $<TARGET_FILE:ps1x> ${PROJECT_SOURCE_DIR})
-set_tests_properties(golden_cli.exit_codes PROPERTIES LABELS golden TIMEOUT 120)
+# The command on copies of stored cases (each script's header says what it checks):
+#   exit_codes       0 pass, 1 fail or changed, 2 input error;
+#   strict           `check --strict`: a change visible only in a stage register fails;
+#   report_and_temp  `--report` over an existing folder needs --force; no temporary folders left;
+#   provenance       update's engine (reference by default, --change-engine), the recorded
+#                    command, commit and input hashes (against sha1sum), stale inputs.
+foreach(_script exit_codes strict report_and_temp provenance)
+  set(_file ${_script})
+  if(_script STREQUAL "exit_codes")
+    set(_file cli_exit_codes)
+  endif()
+  add_test(NAME golden_cli.${_script}
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/${_file}.sh $<TARGET_FILE:ps1x> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(golden_cli.${_script} PROPERTIES LABELS golden TIMEOUT 120)
+endforeach()
