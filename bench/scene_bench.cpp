@@ -231,13 +231,15 @@ void AddSample(Row* r, double render, double inputs, double upload, double draw,
 }
 
 // An engine's render: every object's run plus the compose, as `ps1x render` pays it.
+// `statistics`: the clip/saturate counts and depth too, as `ps1x render --json` asks for them.
 bool EngineFrame(const scene::Scene& scene, const scene::SceneJobs& jobs, engine::EngineKind kind,
-                 engine::Session& session, Row* row, bool record,
+                 bool statistics, engine::Session& session, Row* row, bool record,
                  const std::vector<glm::vec4>** image_out,
                  std::optional<scene::SceneRender>* keep) {
   scene::RenderOptions options;
   options.engine = kind;
   options.keep_stage_images = false;
+  options.statistics = statistics;
   Diagnostics d;
   const auto start = Clock::now();
   auto r = scene::RenderJobs(scene, jobs, options, session, &d);
@@ -300,24 +302,24 @@ void Print(const Report& r) {
              r.objects, r.repeats, r.renderer);
   fmt::print("build: {:.1f} ms the first in the process, {:.1f} ms again (fits memoized)\n",
              r.build_ms, r.build_warm_ms);
-  fmt::print("{:<12} {:>9} {:>8} {:>8} {:>8} {:>9} {:>8} {:>8} {:>9}\n", "engine", "render",
+  fmt::print("{:<15} {:>9} {:>8} {:>8} {:>8} {:>9} {:>8} {:>8} {:>9}\n", "engine", "render",
              "inputs", "upload", "draw", "readback", "counts", "compose", "cold");
   const Row* ref = nullptr;
   const Row* native = nullptr;
   for (const Row& row : r.rows) {
     if (!row.available) {
-      fmt::print("{:<12} not available: {}\n", row.name, row.reason);
+      fmt::print("{:<15} not available: {}\n", row.name, row.reason);
       continue;
     }
     if (row.name == "reference") ref = &row;
     if (row.name == "native-glsl") native = &row;
-    fmt::print("{:<12} {:>9.1f} {:>8.1f} {:>8.1f} {:>8.1f} {:>9.1f} {:>8.1f} {:>8.1f} {:>9.1f}\n",
+    fmt::print("{:<15} {:>9.1f} {:>8.1f} {:>8.1f} {:>8.1f} {:>9.1f} {:>8.1f} {:>8.1f} {:>9.1f}\n",
                row.name, row.Render(), Median(row.inputs), Median(row.upload), Median(row.draw),
                Median(row.readback), Median(row.counts), Median(row.compose), row.cold_ms);
   }
   for (const Row& row : r.rows) {
     if (!row.available || &row == native || &row == ref) continue;
-    fmt::print("{:<12}", row.name);
+    fmt::print("{:<15}", row.name);
     if (ref) fmt::print(" {:.2f}x the reference", row.Render() / ref->Render());
     if (native) fmt::print(", {:.2f}x the native-float render", row.Render() / native->Render());
     fmt::print("\n");
@@ -376,10 +378,20 @@ int Main(int argc, char** argv) {
   engine::Session session(engine::BackendKind::kOsMesa);
   std::string why;
   NativeScene native(&why);
-  const std::vector<engine::EngineKind> kinds = {
-      engine::EngineKind::kReference, engine::EngineKind::kMultipass, engine::EngineKind::kFused};
+  // Plain renders (r0 alone, as `ps1x render` without --json) and the GL engines with statistics.
+  struct Kind {
+    engine::EngineKind engine;
+    bool statistics;
+  };
+  const std::vector<Kind> kinds = {{engine::EngineKind::kReference, false},
+                                   {engine::EngineKind::kMultipass, false},
+                                   {engine::EngineKind::kFused, false},
+                                   {engine::EngineKind::kMultipass, true},
+                                   {engine::EngineKind::kFused, true}};
   report.rows.resize(kinds.size() + 1);
-  for (size_t e = 0; e < kinds.size(); ++e) report.rows[e].name = engine::EngineName(kinds[e]);
+  for (size_t e = 0; e < kinds.size(); ++e)
+    report.rows[e].name =
+        std::string(engine::EngineName(kinds[e].engine)) + (kinds[e].statistics ? "+stats" : "");
   report.rows.back().name = "native-glsl";
   Row& native_row = report.rows.back();
   if (!native.ok()) native_row.reason = why;
@@ -392,7 +404,8 @@ int Main(int argc, char** argv) {
       if (!row.available) continue;
       std::optional<scene::SceneRender> keep;
       const std::vector<glm::vec4>* image = nullptr;
-      row.available = EngineFrame(*scene, *jobs, kinds[e], session, &row, round > 0, &image, &keep);
+      row.available = EngineFrame(*scene, *jobs, kinds[e].engine, kinds[e].statistics, session,
+                                  &row, round > 0, &image, &keep);
       if (!row.available || round > 0) continue;
       if (first_image.empty())
         first_image = *image;

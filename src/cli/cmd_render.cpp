@@ -276,6 +276,8 @@ int Run(const RenderFlags& f) {
   options.build.profile = f.profile;
   options.engine = setup.engine;
   options.keep_stage_images = !f.dump.empty();
+  // The per-object totals appear only in the JSON summary (--json, or render.json of --dump).
+  options.statistics = f.json || !f.dump.empty();
   ProgressLine progress;
   options.progress = [&progress](size_t i, size_t n, const std::string& name) {
     progress.Show(i, n, name);

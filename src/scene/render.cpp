@@ -39,6 +39,7 @@ bool RunJobs(const Scene& scene, const RenderOptions& options, engine::Session& 
     req.profile = &job.profile;
     req.inputs = &job.inputs;
     req.options.keep_stage_images = options.keep_stage_images;
+    req.statistics = options.statistics;
     std::string why;
     auto run = session.Run(options.engine, req, &why);
     if (!run) {

@@ -17,6 +17,10 @@ struct RenderOptions {
   BuildOptions build;
   engine::EngineKind engine = engine::EngineKind::kMultipass;
   bool keep_stage_images = false;  // for --dump
+  // Clip/saturate counts and depth per object (engine::RunRequest::statistics): a plain render
+  // (no --dump, no --json summary) leaves them out and writes r0 alone (docs/design.md
+  // decision 10).
+  bool statistics = true;
   // Called before each object runs: (index among jobs, job count, object name).
   std::function<void(size_t, size_t, const std::string&)> progress;
 };

@@ -59,6 +59,51 @@ TEST(RenderScene, ReferenceMultipassAndFusedAreBitIdenticalOnASmallScene) {
       ASSERT_EQ(images[e][p], images[0][p]) << "engine " << e << " pixel " << p;
 }
 
+int64_t Sum(const ChannelCounts& c) {
+  int64_t s = 0;
+  for (int ch = 0; ch < 4; ++ch) s += c.clipped[ch] + c.saturated[ch];
+  return s;
+}
+
+// A plain render (RenderOptions::statistics false, what `ps1x render` asks without --json or
+// --dump) leaves the clip/saturate counts out on the GL engines and draws the same image; asked
+// for, the GL engines' per-object totals are the reference interpreter's.
+TEST(RenderScene, PlainRenderDrawsTheSameImageWithoutTheCounts) {
+  Diagnostics d;
+  auto scene = ParseScene(kScene, "small.json", &d);
+  ASSERT_TRUE(scene) << (d.empty() ? "" : FormatDiagnostic(d[0]));
+  engine::Session session(engine::BackendKind::kOsMesa);
+  auto render = [&](engine::EngineKind kind, bool statistics) {
+    RenderOptions options;
+    options.engine = kind;
+    options.statistics = statistics;
+    Diagnostics rd;
+    auto r = RenderScene(*scene, options, session, &rd);
+    EXPECT_TRUE(r) << (rd.empty() ? "" : FormatDiagnostic(rd.back()));
+    return r;
+  };
+  auto ref = render(engine::EngineKind::kReference, true);
+  ASSERT_TRUE(ref);
+  int64_t ref_total = 0;
+  for (const auto& o : ref->outputs) ref_total += Sum(o.result.totals);
+  EXPECT_GT(ref_total, 0) << "the scene clips or saturates somewhere";
+  for (auto kind : {engine::EngineKind::kMultipass, engine::EngineKind::kFused}) {
+    auto plain = render(kind, false);
+    auto stats = render(kind, true);
+    ASSERT_TRUE(plain && stats);
+    EXPECT_TRUE(plain->image == ref->image) << engine::EngineName(kind);
+    EXPECT_TRUE(stats->image == ref->image) << engine::EngineName(kind);
+    ASSERT_EQ(stats->outputs.size(), ref->outputs.size());
+    for (size_t j = 0; j < ref->outputs.size(); ++j) {
+      EXPECT_EQ(Sum(plain->outputs[j].result.totals), 0) << engine::EngineName(kind) << j;
+      EXPECT_EQ(stats->outputs[j].result.totals.clipped, ref->outputs[j].result.totals.clipped)
+          << engine::EngineName(kind) << " object " << j;
+      EXPECT_EQ(stats->outputs[j].result.totals.saturated, ref->outputs[j].result.totals.saturated)
+          << engine::EngineName(kind) << " object " << j;
+    }
+  }
+}
+
 // A scene pays for what it covers: each job runs over the bounding rectangle of the pixels its
 // object owns (found here from the owner map directly), and nothing else.
 TEST(RenderScene, EachJobRunsOverItsObjectsBoundingRectangle) {
