@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <cstring>
@@ -49,22 +50,59 @@ constexpr SourceModRow kSourceMods[] = {
     {"db", kModDz},     {"dw", kModDw},   {"da", kModDw},
 };
 
+// Source selectors, section 6.4 (replicates) and 5.2 (texld/texcrd .xyz/.xyw). Microsoft's
+// "source register swizzling" page defines a selector shorter than four letters as its last letter
+// repeated (.w = .wwww, .xyz = .xyzz), and either letter set names a component (r=x ... a=w), so
+// a spelling is read as four component indices and looked up here. Which of these a version and
+// an instruction allow is the validator's (docs/hardware.md 6.4).
+constexpr std::string_view kComponentLetters[] = {"rx", "gy", "bz", "aw"};
+
 struct SelectorRow {
-  std::string_view name;
+  uint8_t components[4];
   Selector selector;
   TexSwizzle swizzle;
 };
-// Source selectors, section 6.4 (replicates) and 5.2 (texld/texcrd .xyz/.xyw). A full swizzle
-// written out is the default.
 constexpr SelectorRow kSelectors[] = {
-    {"r", Selector::kR, TexSwizzle::kNone},       {"x", Selector::kR, TexSwizzle::kNone},
-    {"g", Selector::kG, TexSwizzle::kNone},       {"y", Selector::kG, TexSwizzle::kNone},
-    {"b", Selector::kB, TexSwizzle::kNone},       {"z", Selector::kB, TexSwizzle::kNone},
-    {"a", Selector::kA, TexSwizzle::kNone},       {"w", Selector::kA, TexSwizzle::kNone},
-    {"xyz", Selector::kNone, TexSwizzle::kXyz},   {"rgb", Selector::kNone, TexSwizzle::kXyz},
-    {"xyw", Selector::kNone, TexSwizzle::kXyw},   {"rga", Selector::kNone, TexSwizzle::kXyw},
-    {"rgba", Selector::kNone, TexSwizzle::kNone}, {"xyzw", Selector::kNone, TexSwizzle::kNone},
+    {{0, 1, 2, 3}, Selector::kNone, TexSwizzle::kNone},  // the default, written out
+    {{0, 0, 0, 0}, Selector::kR, TexSwizzle::kNone},
+    {{1, 1, 1, 1}, Selector::kG, TexSwizzle::kNone},
+    {{2, 2, 2, 2}, Selector::kB, TexSwizzle::kNone},
+    {{3, 3, 3, 3}, Selector::kA, TexSwizzle::kNone},
+    {{0, 1, 2, 2}, Selector::kNone, TexSwizzle::kXyz},
+    {{0, 1, 3, 3}, Selector::kNone, TexSwizzle::kXyw},
 };
+
+// The row a selector's letters spell, or nullptr.
+const SelectorRow* FindSelector(std::string_view letters) {
+  if (letters.empty() || letters.size() > 4) return nullptr;
+  uint8_t c[4] = {};
+  for (size_t i = 0; i < 4; ++i) {
+    if (i >= letters.size()) {
+      c[i] = c[i - 1];
+      continue;
+    }
+    const char l = static_cast<char>(std::tolower(static_cast<unsigned char>(letters[i])));
+    size_t k = 0;
+    while (k < 4 && kComponentLetters[k].find(l) == std::string_view::npos) ++k;
+    if (k == 4) return nullptr;
+    c[i] = static_cast<uint8_t>(k);
+  }
+  for (const auto& r : kSelectors)
+    if (std::equal(c, c + 4, r.components)) return &r;
+  return nullptr;
+}
+
+// The selectors a version allows, for the message that rejects another (docs/hardware.md 6.4).
+std::string ExpectedSelectors(int major, int minor) {
+  const char* list = major == 1 && minor < 4
+                         ? ".a (.w), or .b (.z) in an instruction writing .a alone"
+                         : ".r .g .b .a (.x .y .z .w), or .xyz .xyw (.rgb .rga) on a texld/texcrd "
+                           "source";
+  return fmt::format(
+      "expected a ps.{}.{} selector: {}; a short selector is its last letter "
+      "repeated (.a = .aaaa)",
+      major, minor, list);
+}
 
 struct RegFileRow {
   char letter;
@@ -633,14 +671,12 @@ class Parser {
     s->selector_loc = Next().loc;
     const Token& sel = Peek();
     const std::string expected =
-        "expected a selector (.r .g .b .a, .x .y .z .w, or .xyz .xyw on a texld/texcrd source)";
+        ExpectedSelectors(m_program.version.major, m_program.version.minor);
     if (sel.kind != TokenKind::kIdent)
-      return Error("P009", sel.loc, fmt::format("{} after '.', found {}", expected, Found(sel)));
+      return Error("P009", sel.loc, fmt::format("{}, found {} after '.'", expected, Found(sel)));
     Next();
     const std::vector<Piece> sel_pieces = SplitPieces(sel);
-    const SelectorRow* row = nullptr;
-    for (const auto& r : kSelectors)
-      if (EqualNoCase(r.name, sel_pieces[0].text)) row = &r;
+    const SelectorRow* row = FindSelector(sel_pieces[0].text);
     if (!row)
       return Error(
           "P009", sel.loc,

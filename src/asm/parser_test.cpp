@@ -200,22 +200,40 @@ TEST(ParserSource, SuffixModifiers_EverySpelling) {
   EXPECT_EQ(One("mov r0, r1_bx2").srcs[0].modifier_loc, (SourceLoc{2, 11}));
 }
 
-TEST(ParserSource, ReplicateSelectors_RgbaAndXyzwSpellings) {
+// Microsoft's "source register swizzling" page: a selector of fewer than four letters is its last
+// letter repeated (.z = .zzzz, .xy = .xyyy), and .rgba name the same components as .xyzw. So
+// every length of a replicate spells the same selector, and .xyz/.xyw (texld/texcrd, section 5.2)
+// are .xyzz/.xyww. The table is written from those two rules, not from the parser's table.
+TEST(ParserSource, Selectors_EveryDocumentedSpelling) {
   struct Case {
     const char* sel;
-    Selector want;
+    Selector selector;
+    TexSwizzle swizzle;
   };
   const Case cases[] = {
-      {"r", Selector::kR},       {"g", Selector::kG},       {"b", Selector::kB},
-      {"a", Selector::kA},       {"x", Selector::kR},       {"y", Selector::kG},
-      {"z", Selector::kB},       {"w", Selector::kA},       {"A", Selector::kA},
-      {"rgba", Selector::kNone}, {"xyzw", Selector::kNone},
+      {"r", Selector::kR, TexSwizzle::kNone},       {"rr", Selector::kR, TexSwizzle::kNone},
+      {"rrr", Selector::kR, TexSwizzle::kNone},     {"rrrr", Selector::kR, TexSwizzle::kNone},
+      {"x", Selector::kR, TexSwizzle::kNone},       {"xxxx", Selector::kR, TexSwizzle::kNone},
+      {"g", Selector::kG, TexSwizzle::kNone},       {"gggg", Selector::kG, TexSwizzle::kNone},
+      {"y", Selector::kG, TexSwizzle::kNone},       {"yyy", Selector::kG, TexSwizzle::kNone},
+      {"b", Selector::kB, TexSwizzle::kNone},       {"bbbb", Selector::kB, TexSwizzle::kNone},
+      {"z", Selector::kB, TexSwizzle::kNone},       {"zzzz", Selector::kB, TexSwizzle::kNone},
+      {"a", Selector::kA, TexSwizzle::kNone},       {"aa", Selector::kA, TexSwizzle::kNone},
+      {"aaaa", Selector::kA, TexSwizzle::kNone},    {"w", Selector::kA, TexSwizzle::kNone},
+      {"ww", Selector::kA, TexSwizzle::kNone},      {"www", Selector::kA, TexSwizzle::kNone},
+      {"wwww", Selector::kA, TexSwizzle::kNone},    {"WwWw", Selector::kA, TexSwizzle::kNone},
+      {"A", Selector::kA, TexSwizzle::kNone},       {"rgba", Selector::kNone, TexSwizzle::kNone},
+      {"xyzw", Selector::kNone, TexSwizzle::kNone}, {"xyz", Selector::kNone, TexSwizzle::kXyz},
+      {"xyzz", Selector::kNone, TexSwizzle::kXyz},  {"rgb", Selector::kNone, TexSwizzle::kXyz},
+      {"rgbb", Selector::kNone, TexSwizzle::kXyz},  {"xyw", Selector::kNone, TexSwizzle::kXyw},
+      {"xyww", Selector::kNone, TexSwizzle::kXyw},  {"rga", Selector::kNone, TexSwizzle::kXyw},
+      {"rgaa", Selector::kNone, TexSwizzle::kXyw},
   };
   for (const auto& c : cases) {
     SCOPED_TRACE(c.sel);
     const Instruction ins = One(std::string("mov r0, -r1_bx2.") + c.sel);
-    EXPECT_EQ(ins.srcs[0].selector, c.want);
-    EXPECT_EQ(ins.srcs[0].swizzle, TexSwizzle::kNone);
+    EXPECT_EQ(ins.srcs[0].selector, c.selector);
+    EXPECT_EQ(ins.srcs[0].swizzle, c.swizzle);
     EXPECT_EQ(ins.srcs[0].mods, kModNegate | kModBx2);
     EXPECT_EQ(ins.srcs[0].selector_loc, (SourceLoc{2, 16}));
   }
@@ -394,6 +412,20 @@ TEST(ParserCodes, P008_UnsupportedVersion) {
 
 TEST(ParserCodes, P009_BadSelector) {
   ExpectFirstError("ps.1.4\nmov r0, r1.gb\n", {"P009", {2, 12}, "found '.gb'"});
+  // Spellings no ps.1.x version has: arbitrary swizzles (Microsoft's swizzling page lists them
+  // from ps_2_0 on), a partial one whose repeat is no replicate (.xy = .xyyy), five letters, other
+  // letters. The message names the version's own list.
+  const char* bad[] = {"xy", "xyyy", "wzyx", "yzxw", "zxyw", "xyzwx", "wwwww", "q", "wwwq", "xyzx"};
+  for (const char* sel : bad) {
+    SCOPED_TRACE(sel);
+    const std::string found = std::string("found '.") + sel + "'";
+    ExpectFirstError(std::string("ps.1.4\nmov r0, r1.") + sel + "\n",
+                     {"P009", {2, 12}, "expected a ps.1.4 selector: .r .g .b .a (.x .y .z .w)"});
+    ExpectFirstError(std::string("ps.1.4\nmov r0, r1.") + sel + "\n",
+                     {"P009", {2, 12}, found.c_str()});
+    ExpectFirstError(std::string("ps.1.1\nmov r0, r1.") + sel + "\n",
+                     {"P009", {2, 12}, "expected a ps.1.1 selector: .a (.w), or .b (.z)"});
+  }
 }
 
 TEST(ParserCodes, P010_SyntaxError) {

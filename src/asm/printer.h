@@ -1,4 +1,5 @@
-// Program -> canonical text. Print(Parse(Print(p))) has the same IR as p (round trip).
+// Program -> canonical text. Print(Parse(Print(p))) has the same IR as p (round trip). Selectors
+// print in their shortest spelling: .wwww and .ww read as .a and print so, .xyzz as .xyz.
 #pragma once
 
 #include <string>

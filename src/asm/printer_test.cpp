@@ -62,7 +62,11 @@ TEST(Printer, CanonicalForm_OfMixedSpellings) {
       "MUL_SAT_X4 r1.xyzw, -r0_BX2.w, 1 - c0.x\n"
       "+ mov_d2 r1.w, r0_x2.z   // pair\n"
       "phase\n"
-      "texld r2, r0_db\n");
+      "texld r2, r0_db\n"
+      "texld r3, t1.xyzz\n"
+      "add r4.rgb, c2.WWWW, r3.bbb\n");
+  // A selector is printed in its shortest spelling (.wwww = .a, .xyzz = .xyz: the last letter of
+  // a short selector is repeated), the rgba set for replicates and xyzw for texld/texcrd.
   EXPECT_EQ(Print(p),
             "ps.1.4\n"
             "def c0, 0.5, -1, 0.001, 1\n"
@@ -70,7 +74,9 @@ TEST(Printer, CanonicalForm_OfMixedSpellings) {
             "mul_x4_sat r1, -r0_bx2.a, 1-c0.r\n"
             "+mov_d2 r1.a, r0_x2.b\n"
             "phase\n"
-            "texld r2, r0_dz\n");
+            "texld r2, r0_dz\n"
+            "texld r3, t1.xyz\n"
+            "add r4.rgb, c2.a, r3.b\n");
 }
 
 TEST(Printer, DefFloats_ReadBackBitExact) {
