@@ -286,6 +286,7 @@ class Parser {
       m_diagnostics.push_back({Severity::kNote, "P014", m_file, stop_loc,
                                fmt::format("stopped after {} errors", kMaxErrors)});
     ParseResult result;
+    if (m_have_version) result.version = m_program.version;
     if (!HasErrors(m_diagnostics)) result.program = std::move(m_program);
     result.diagnostics = std::move(m_diagnostics);
     return result;

@@ -18,6 +18,8 @@ constexpr size_t kMaxShaderBytes = 1 << 20;
 struct ParseResult {
   std::optional<Program> program;  // set unless a syntax error made the text unusable
   Diagnostics diagnostics;         // codes P0xx
+  std::optional<Version> version;  // the version line, when one was read (even if a later line
+                                   // failed to parse)
 };
 
 ParseResult Parse(std::string_view text, const std::string& file);

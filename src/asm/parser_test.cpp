@@ -24,6 +24,15 @@ Instruction One(std::string_view line) {
 
 // ------------------------------------------------------------------------------ version line
 
+TEST(ParserVersion, ReadEvenWhenALaterLineFails) {
+  const ParseResult bad = Parse("ps.1.3\nmov r0, r1.gb\n", "t.psh");
+  EXPECT_FALSE(bad.program.has_value());
+  ASSERT_TRUE(bad.version.has_value());
+  EXPECT_EQ(bad.version->Number(), 13);
+  EXPECT_FALSE(Parse("mov r0, r1.gb\n", "t.psh").version.has_value());
+  EXPECT_FALSE(Parse("ps.2.0\nmov r0, r1\n", "t.psh").version.has_value());
+}
+
 TEST(ParserVersion, AllSpellings_GiveMajorMinorAndLocation) {
   struct Case {
     const char* text;

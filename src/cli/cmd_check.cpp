@@ -183,8 +183,8 @@ int RunCheck(const CheckOptions& o) {
   if (o.json) {
     json j;
     j["file"] = o.shader;
-    j["version"] =
-        parsed.program ? json(VersionText(parsed.program->version.Number())) : json(nullptr);
+    // The version line as read, even when a later line failed to parse; absent without one.
+    if (parsed.version) j["version"] = VersionText(parsed.version->Number());
     j["profile"] = profile_name.empty() ? json(nullptr) : json(profile_name);
     j["valid"] = valid;
     j["diagnostics"] = DiagnosticsJson(diags);
