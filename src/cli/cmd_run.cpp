@@ -376,6 +376,8 @@ int RunCommand(const RunFlags& flags) {
         {"size", fmt::format("{}x{}", run.width, run.height)},
         {"stages_planned", plan.stages.size()},
         {"stages_run", run.stages.size()},
+        // The fused engine runs every planned stage in one pass and reports no stage by itself.
+        {"fused_pass", o.engine == Engine::kFused},
         {"stages", stages},
         {"totals", CountsJson(run.totals)},
         {"killed_pixels", killed},
@@ -388,10 +390,14 @@ int RunCommand(const RunFlags& flags) {
   }
   if (out->trace)
     fmt::print("{}", TraceText(*out->trace, program, *profile, run.width, run.height));
-  fmt::print("{}: {} on {} ({}), {}x{}: {} of {} stages run, {} clipped, {} saturated{}{}\n",
-             o.shader, VersionText(program.version), profile->name, EngineName(o.engine), run.width,
-             run.height, run.stages.size(), plan.stages.size(), Sum(run.totals.clipped),
-             Sum(run.totals.saturated), o.output.empty() ? "" : "; wrote " + o.output,
+  const std::string ran =
+      o.engine == Engine::kFused
+          ? fmt::format("one fused pass of {} stages", plan.stages.size())
+          : fmt::format("{} of {} stages run", run.stages.size(), plan.stages.size());
+  fmt::print("{}: {} on {} ({}), {}x{}: {}, {} clipped, {} saturated{}{}\n", o.shader,
+             VersionText(program.version), profile->name, EngineName(o.engine), run.width,
+             run.height, ran, Sum(run.totals.clipped), Sum(run.totals.saturated),
+             o.output.empty() ? "" : "; wrote " + o.output,
              o.dump.empty() ? "" : "; dumped to " + o.dump);
   return kExitOk;
 }

@@ -239,6 +239,23 @@ TEST_F(RunCli, RampTexture_NearestSampling) {
   EXPECT_EQ(json::parse(r.out)["stages_run"], 2);
 }
 
+// The fused engine runs both planned stages (tex, mov) in one pass: the summary says so rather
+// than "0 of 2 stages run".
+TEST_F(RunCli, FusedEngine_SaysOnePassRan) {
+  std::string shader = Shader("tex.psh", "ps.1.1\ntex t0\nmov r0, t0\n");
+  Result r = Run({shader, "--size", "2x2", "--engine", "fused", "--json"});
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const json j = json::parse(r.out);
+  EXPECT_EQ(j["fused_pass"], true);
+  EXPECT_EQ(j["stages_planned"], 2);
+  r = Run({shader, "--size", "2x2", "--engine", "fused"});
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_NE(r.out.find("one fused pass of 2 stages"), std::string::npos) << r.out;
+  r = Run({shader, "--size", "2x2", "--json"});
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_EQ(json::parse(r.out)["fused_pass"], false);
+}
+
 // A PNG written by -o, read back as a texture through ReadTexture, samples the same bytes
 // (1x1 texture: every coordinate lands on texel 0); an EXR (float pixels) is refused.
 TEST_F(RunCli, FileTexture_RoundTripAndFloatRejected) {
