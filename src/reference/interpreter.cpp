@@ -125,6 +125,8 @@ class Interpreter {
   float Real(double value) const;  // register value -> real
   // Source of a texture instruction as reals, with its modifiers (only _bx2 is legal).
   glm::vec4 TextureSource(const Source& src, const PixelState& px, TraceInstruction* tr) const;
+  void TraceCoordinates(const Instruction& ins, const PixelState& px, int m,
+                        TraceInstruction* tr) const;
   // Stores real values into register form (quantize + range clamp); sets clipped bits.
   Vec4d StoreReal(const std::array<double, 4>& real, uint8_t mask, uint8_t* clipped) const;
   Vec4d SampleStage(int stage, const glm::vec3& coord, TraceInstruction* tr) const;
@@ -266,6 +268,19 @@ Pending Interpreter::RunArith(const Instruction& ins, const PixelState& px,
   return out;
 }
 
+// The coordinates a texture instruction reads, labelled with their t#: in ps.1.4 those of the t#
+// source (texld r1, t2 reads t2's), none for a dependent read of r#; before, those of stage m.
+void Interpreter::TraceCoordinates(const Instruction& ins, const PixelState& px, int m,
+                                   TraceInstruction* tr) const {
+  int k = m;
+  if (m_version >= 14 && !ins.srcs.empty()) {
+    if (ins.srcs[0].reg.file != RegFile::kTexture) return;
+    k = ins.srcs[0].reg.index;
+  }
+  const glm::vec4& c = px.tc[static_cast<size_t>(k)];
+  tr->address.push_back({fmt::format("tc t{}", k), {c.x, c.y, c.z, c.w}});
+}
+
 glm::vec4 Interpreter::TextureSource(const Source& src, const PixelState& px,
                                      TraceInstruction* tr) const {
   Vec4d raw = ReadRegister(src.reg, px);
@@ -365,7 +380,7 @@ Pending Interpreter::RunTexture(const Instruction& ins, PixelState* px,
     if (tr) tr->address.push_back({"dot", {d, 0, 0, 0}});
     return d;
   };
-  if (tr) tr->address.push_back({"tc", {tc.x, tc.y, tc.z, tc.w}});
+  if (tr) TraceCoordinates(ins, *px, m, tr);
 
   switch (ins.op) {
     case Opcode::kTex:  // t(m) = Sample(m, TC(m))

@@ -239,6 +239,21 @@ TEST_F(RunCli, RampTexture_NearestSampling) {
   EXPECT_EQ(json::parse(r.out)["stages_run"], 2);
 }
 
+// ps.1.4 texld r1, t2 reads t2's coordinates: the trace row is labelled t2 and holds the pixel
+// centre of pixel (0,0) on 2x1, ((0 + 0.5) / 2, (0 + 0.5) / 1, 0, 1); a dependent read of r#
+// reads no t# and has no such row.
+TEST_F(RunCli, Trace14_CoordinatesRowNamesTheTRead) {
+  std::string shader = Shader("t2.psh", "ps.1.4\ntexld r1, t2\nphase\ntexld r2, r1\nmov r0, r2\n");
+  Result r = Run({shader, "--size", "2x1", "--json", "--trace", "0,0"});
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const json j = json::parse(r.out);
+  const json& first = j["trace"]["stages"][0]["instructions"][0]["address"][0];
+  EXPECT_EQ(first["name"], "tc t2");
+  EXPECT_EQ(first["value"], json::array({0.25, 0.5, 0, 1}));
+  for (const json& a : j["trace"]["stages"][1]["instructions"][0]["address"])
+    EXPECT_EQ(a["name"].get<std::string>().rfind("tc", 0), std::string::npos) << a;
+}
+
 // The fused engine runs both planned stages (tex, mov) in one pass: the summary says so rather
 // than "0 of 2 stages run".
 TEST_F(RunCli, FusedEngine_SaysOnePassRan) {
