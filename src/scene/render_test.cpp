@@ -70,8 +70,8 @@ TEST(RenderScene, PlainRenderDrawsTheSameImageWithoutTheCounts) {
   Diagnostics d;
   auto scene = ParseScene(kScene, "small.json", &d);
   ASSERT_TRUE(scene) << (d.empty() ? "" : FormatDiagnostic(d[0]));
-  engine::Session session(engine::BackendKind::kOsMesa);
-  auto render = [&](engine::EngineKind kind, bool statistics) {
+  engine::Session session(Backend::kOsMesa);
+  auto render = [&](Engine kind, bool statistics) {
     RenderOptions options;
     options.engine = kind;
     options.statistics = statistics;
@@ -80,24 +80,24 @@ TEST(RenderScene, PlainRenderDrawsTheSameImageWithoutTheCounts) {
     EXPECT_TRUE(r) << (rd.empty() ? "" : FormatDiagnostic(rd.back()));
     return r;
   };
-  auto ref = render(engine::EngineKind::kReference, true);
+  auto ref = render(Engine::kReference, true);
   ASSERT_TRUE(ref);
   int64_t ref_total = 0;
   for (const auto& o : ref->outputs) ref_total += Sum(o.result.totals);
   EXPECT_GT(ref_total, 0) << "the scene clips or saturates somewhere";
-  for (auto kind : {engine::EngineKind::kMultipass, engine::EngineKind::kFused}) {
+  for (auto kind : {Engine::kMultipass, Engine::kFused}) {
     auto plain = render(kind, false);
     auto stats = render(kind, true);
     ASSERT_TRUE(plain && stats);
-    EXPECT_TRUE(plain->image == ref->image) << engine::EngineName(kind);
-    EXPECT_TRUE(stats->image == ref->image) << engine::EngineName(kind);
+    EXPECT_TRUE(plain->image == ref->image) << EngineName(kind);
+    EXPECT_TRUE(stats->image == ref->image) << EngineName(kind);
     ASSERT_EQ(stats->outputs.size(), ref->outputs.size());
     for (size_t j = 0; j < ref->outputs.size(); ++j) {
-      EXPECT_EQ(Sum(plain->outputs[j].result.totals), 0) << engine::EngineName(kind) << j;
+      EXPECT_EQ(Sum(plain->outputs[j].result.totals), 0) << EngineName(kind) << j;
       EXPECT_EQ(stats->outputs[j].result.totals.clipped, ref->outputs[j].result.totals.clipped)
-          << engine::EngineName(kind) << " object " << j;
+          << EngineName(kind) << " object " << j;
       EXPECT_EQ(stats->outputs[j].result.totals.saturated, ref->outputs[j].result.totals.saturated)
-          << engine::EngineName(kind) << " object " << j;
+          << EngineName(kind) << " object " << j;
     }
   }
 }
