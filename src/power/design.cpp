@@ -304,6 +304,20 @@ std::optional<DesignResult> SearchDesign(const Design& d, const std::vector<doub
   return r;
 }
 
+namespace {
+// One texel of TranslateForDesign: the article's own rounding for its float-fit design (as
+// SearchDesign evaluates it), else the exhaustive best texel under c.
+DesignEntry TexelFor(const Design& d, int64_t c, double n, const Profile& p) {
+  if (!d.float_fit) return BestTexelFor(d, c, n, p);
+  DesignEntry e;
+  e.n = n;
+  FitOutcome f = Fit(n, d.m());
+  e.a_texel = std::clamp(
+      f.fit ? static_cast<int>(std::lround(255 * IdealAPrime(d, f.fit->a))) : 255, 0, 255);
+  return e;
+}
+}  // namespace
+
 std::optional<DesignTexture> TranslateForDesign(const std::vector<float>& n, int width, int height,
                                                 const Design& d, double n_lo, double n_hi,
                                                 const Profile& p, Diagnostics* diags) {
@@ -326,7 +340,7 @@ std::optional<DesignTexture> TranslateForDesign(const std::vector<float>& n, int
       continue;
     }
     auto it = cache.find(n[i]);
-    if (it == cache.end()) it = cache.emplace(n[i], BestTexelFor(d, r->c, n[i], p)).first;
+    if (it == cache.end()) it = cache.emplace(n[i], TexelFor(d, r->c, n[i], p)).first;
     t.alpha[i] = static_cast<uint8_t>(it->second.a_texel);
     if (d.low_prescale) t.flag[i] = it->second.flag ? 255 : 0;
   }

@@ -152,6 +152,13 @@ TEST(Design, TranslateForDesignUsesTheSearchTexels) {
   auto u = TranslateForDesign({50}, 1, 1, *FindDesign("pre2"), 8, 116, Nv2x(), nullptr);
   ASSERT_TRUE(u);
   EXPECT_TRUE(u->flag.empty());
+  // The article's design keeps its own texels, A' = round(255 A K^(-1/m)), the ones whose error
+  // SearchDesign reports for it, not the exhaustive best (which is article-opt's business).
+  const Design& article = *FindDesign("article");
+  auto ra = SearchDesign(article, {20, 64, 101}, Nv2x(), nullptr);
+  auto ta = TranslateForDesign({20, 64, 101}, 3, 1, article, 20, 101, Nv2x(), nullptr);
+  ASSERT_TRUE(ra && ta);
+  for (size_t i = 0; i < 3; ++i) EXPECT_EQ(ta->alpha[i], ra->entries[i].a_texel) << i;
 }
 
 #if defined(PS1X_POWER_HAVE_PARSER) && defined(PS1X_POWER_HAVE_VALIDATOR) && \
