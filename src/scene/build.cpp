@@ -15,6 +15,7 @@
 #include "common/atomic_file.h"
 #include "image/image_io.h"
 #include "power/chain.h"
+#include "power/design.h"
 #include "power/fit.h"
 #include "power/shader_gen.h"
 #include "power/translate.h"
@@ -191,6 +192,15 @@ bool CheckMaps(const Scene& s, const Material& mat, const std::string& key, Diag
           fmt::format("{}.material.exponent_map: expected {{\"procedural\": \"faceted\"}}", key));
     return false;
   }
+  if (!mat.design.empty() && (kind == TextureSpec::Kind::kNone || mat.use != "phong" ||
+                              !mat.shader.empty() || !power::FindDesign(mat.design))) {
+    Error(d, s, "S107",
+          fmt::format("{}.material.design: expected a generated \"phong\" material with an "
+                      "exponent_map (a design is a per-pixel exponent chain), found design "
+                      "\"{}\"{}",
+                      key, mat.design, kind == TextureSpec::Kind::kNone ? " without one" : ""));
+    return false;
+  }
   return true;
 }
 
@@ -211,6 +221,11 @@ std::optional<power::ShaderOptions> GeneratorOptions(const Scene& s, const Objec
   if (per_pixel) {
     gen.n_min = mat.exponent_map.n_min;
     gen.n_max = mat.exponent_map.n_max;
+  }
+  if (const power::Design* design = power::FindDesign(mat.design)) {
+    gen.design = design->name;
+    gen.m = design->m();
+    gen.chain = design->chain;
   }
   for (int c = 0; c < 3; ++c) {
     gen.ambient[c] = mat.ambient[c] * light.ambient[c];
@@ -260,10 +275,10 @@ bool ShaderText(const Scene& s, const Object& o, const Light& light, const std::
   job->shader_text = shader->text;
   const bool per_pixel = !gen->n.has_value();
   job->shader_origin =
-      fmt::format("generated: {}, {}, m = {}", power::ShaderUseName(gen->use),
+      fmt::format("generated: {}, {}, m = {}{}", power::ShaderUseName(gen->use),
                   per_pixel ? fmt::format("n in [{:g}, {:g}] per pixel", gen->n_min, gen->n_max)
                             : fmt::format("n = {:g}", mat.n),
-                  mat.m);
+                  gen->m, gen->design.empty() ? "" : ", design " + gen->design);
   return true;
 }
 
@@ -320,7 +335,11 @@ struct MapCache {
   std::map<std::string, Plane<glm::vec3>> normals;
   std::map<std::string, Plane<float>> exponents;
   std::map<std::string, Plane<glm::vec4>> colors;
-  std::map<std::string, Texture> stage0;
+  struct Stage0 {
+    Texture texture;
+    std::vector<uint8_t> flag;  // a split design's regime flag per texel (255 high, 0 low)
+  };
+  std::map<std::string, Stage0> stage0;
 };
 
 // Every field of a spec, floats in hexadecimal (exact): equal keys make equal maps.
@@ -344,15 +363,67 @@ const T& Cached(std::map<std::string, T>* cache, const std::string& key, const M
   return it->second;
 }
 
+// A' texels of the exponent map under the article's chain (TranslateTexture), or nullopt with
+// an S106 error.
+std::optional<std::vector<uint8_t>> ArticleTexels(const Scene& s, const Material& mat,
+                                                  const power::ModifierChain& chain,
+                                                  const power::ExponentMap& em,
+                                                  const std::string& key, Diagnostics* d) {
+  std::vector<float> distinct = em.n;  // a map holds few exponents (its facets)
+  std::sort(distinct.begin(), distinct.end());
+  distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
+  power::PrefetchFits(std::vector<double>(distinct.begin(), distinct.end()), chain.m());
+  Diagnostics td;
+  auto tr = power::TranslateTexture(em, chain, &td);
+  if (tr && tr->out_of_range == 0) return tr->alpha;
+  Error(
+      d, s, "S106",
+      tr ? fmt::format("{}.material.exponent_map: {} texels have n outside [{}, {:.2f}] "
+                       "(first at {},{}); expected n_min >= m and n_max <= MaxN",
+                       key, tr->out_of_range, mat.m, tr->max_n,
+                       tr->first_out_of_range.front().first, tr->first_out_of_range.front().second)
+         : fmt::format("{}.material.exponent_map: {}", key,
+                       td.empty() ? "cannot translate" : td[0].message));
+  return std::nullopt;
+}
+
+// A' texels (and a split's flag) of a design for the exponent map: the shared c from the same
+// search over the integer n of [n_min, n_max] as the design's shader (GenerateDesignShader).
+bool DesignTexels(const Scene& s, const Material& mat, const Profile& profile,
+                  const power::ExponentMap& em, const std::string& key, MapCache::Stage0* out,
+                  std::vector<uint8_t>* alpha, Diagnostics* d) {
+  Diagnostics td;
+  auto t = power::TranslateForDesign(em.n, em.width, em.height, *power::FindDesign(mat.design),
+                                     mat.exponent_map.n_min, mat.exponent_map.n_max, profile, &td);
+  if (!t) {
+    Error(d, s, "S106",
+          fmt::format("{}.material.design: {}", key,
+                      td.empty() ? "the design search failed" : td[0].message));
+    return false;
+  }
+  if (t->out_of_range > 0) {
+    Error(d, s, "S106",
+          fmt::format("{}.material.exponent_map: {} texels have n outside [{:g}, {:g}] (first at "
+                      "{},{})",
+                      key, t->out_of_range, mat.exponent_map.n_min, mat.exponent_map.n_max,
+                      t->first_out_of_range.first, t->first_out_of_range.second));
+    return false;
+  }
+  *alpha = t->alpha;
+  out->flag = t->flag;
+  return true;
+}
+
 // Stage 0 of the generated layouts: the normal map in rgb, A' (the exponent map translated by
-// the chain) in alpha, or 255 with a constant exponent.
-std::optional<Texture> NormalExponentTexture(const Scene& s, const Material& mat,
-                                             const power::ModifierChain& chain,
-                                             const std::string& key, const ObjectJob& job,
-                                             Diagnostics* d) {
+// the chain or the design) in alpha, or 255 with a constant exponent.
+std::optional<MapCache::Stage0> NormalExponentTexture(const Scene& s, const Material& mat,
+                                                      const power::ModifierChain& chain,
+                                                      const std::string& key, const ObjectJob& job,
+                                                      Diagnostics* d) {
   const bool per_pixel = mat.exponent_map.kind != TextureSpec::Kind::kNone;
   const int size = std::max(job.normals.size, job.exponents.size);
-  Texture t = MakeTexture(size, per_pixel ? "normal map + A' (exponent map)" : "normal map");
+  MapCache::Stage0 out;
+  out.texture = MakeTexture(size, per_pixel ? "normal map + A' (exponent map)" : "normal map");
   std::vector<uint8_t> alpha(static_cast<size_t>(size * size), 255);
   if (per_pixel) {
     power::ExponentMap em;
@@ -362,39 +433,46 @@ std::optional<Texture> NormalExponentTexture(const Scene& s, const Material& mat
       for (int x = 0; x < size; ++x)
         em.n[static_cast<size_t>(y * size + x)] =
             job.exponents.At(x * job.exponents.size / size, y * job.exponents.size / size);
-    std::vector<float> distinct = em.n;  // a map holds few exponents (its facets)
-    std::sort(distinct.begin(), distinct.end());
-    distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
-    power::PrefetchFits(std::vector<double>(distinct.begin(), distinct.end()), chain.m());
-    Diagnostics td;
-    auto tr = power::TranslateTexture(em, chain, &td);
-    if (!tr || tr->out_of_range > 0) {
-      Error(d, s, "S106",
-            tr ? fmt::format("{}.material.exponent_map: {} texels have n outside [{}, {:.2f}] "
-                             "(first at {},{}); expected n_min >= m and n_max <= MaxN",
-                             key, tr->out_of_range, mat.m, tr->max_n,
-                             tr->first_out_of_range.front().first,
-                             tr->first_out_of_range.front().second)
-               : fmt::format("{}.material.exponent_map: {}", key,
-                             td.empty() ? "cannot translate" : td[0].message));
-      return std::nullopt;
+    if (!mat.design.empty()) {
+      if (!DesignTexels(s, mat, job.profile, em, key, &out, &alpha, d)) return std::nullopt;
+    } else {
+      auto a = ArticleTexels(s, mat, chain, em, key, d);
+      if (!a) return std::nullopt;
+      alpha = std::move(*a);
     }
-    alpha = tr->alpha;
   }
   for (int y = 0; y < size; ++y)
     for (int x = 0; x < size; ++x) {
       size_t idx = static_cast<size_t>(y * size + x);
       glm::vec3 n = job.normals.At(x * job.normals.size / size, y * job.normals.size / size);
       for (int c = 0; c < 3; ++c)
-        t.texels[4 * idx + static_cast<size_t>(c)] = ToUnorm8(0.5f * (n[c] + 1.0f));
-      t.texels[4 * idx + 3] = alpha[idx];
+        out.texture.texels[4 * idx + static_cast<size_t>(c)] = ToUnorm8(0.5f * (n[c] + 1.0f));
+      out.texture.texels[4 * idx + 3] = alpha[idx];
+    }
+  return out;
+}
+
+// Stage 1 of a split design: the diffuse colour in rgb and the regime flag (flag_size squared
+// texels) in alpha, both resampled (nearest) to the larger of the two sizes.
+Texture DiffuseFlagTexture(const Plane<glm::vec4>& diffuse, const std::vector<uint8_t>& flag,
+                           int flag_size) {
+  const int size = std::max(diffuse.size, flag_size);
+  Texture t = MakeTexture(size, "diffuse + regime flag (alpha)");
+  for (int y = 0; y < size; ++y)
+    for (int x = 0; x < size; ++x) {
+      const size_t idx = static_cast<size_t>(y * size + x);
+      const glm::vec4 c = diffuse.At(x * diffuse.size / size, y * diffuse.size / size);
+      for (int k = 0; k < 3; ++k) t.texels[4 * idx + static_cast<size_t>(k)] = ToUnorm8(c[k]);
+      t.texels[4 * idx + 3] =
+          flag[static_cast<size_t>((y * flag_size / size) * flag_size + x * flag_size / size)];
     }
   return t;
 }
 
 // The material's maps (float, kept for ExactPhong) and the textures of the stages the shader
 // samples. Generated layouts: stage 0 = normal map (rgb) + A' (alpha), stage 1 = diffuse
-// colour, stage 2 = specular colour; other stages stay unbound (they sample (0,0,0,1)).
+// colour (a split design: its regime flag in alpha), stage 2 = specular colour; other stages
+// stay unbound (they sample (0,0,0,1)).
 bool BuildTextures(const Scene& s, const Material& mat, const power::ModifierChain& chain,
                    const std::string& key, MapCache* cache, ObjectJob* job, Diagnostics* d) {
   job->normals =
@@ -416,21 +494,27 @@ bool BuildTextures(const Scene& s, const Material& mat, const power::ModifierCha
   if (!diffuse || !specular) return false;
   job->diffuse = *diffuse;
   job->specular = *specular;
+  const MapCache::Stage0* stage0 = nullptr;
   for (int stage = 0; stage < kMaxTextureStages; ++stage) {
     if (!SamplesStage(job->plan, stage) || stage > 2) continue;
     StageBinding& b = job->inputs.stages[static_cast<size_t>(stage)];
     b.bound = true;
     b.sampler = Sampler{Filter::kLinear, Wrap::kWrap};
     if (stage == 0) {
+      // A design's texels depend on the profile's grid as well.
       const std::string k =
-          fmt::format("{}#{}#{}", SpecKey(mat.normal_map), exponent_key, ChainKey(chain));
+          fmt::format("{}#{}#{}#{}#{}", SpecKey(mat.normal_map), exponent_key, ChainKey(chain),
+                      mat.design, mat.design.empty() ? "" : job->profile.name);
       auto it = cache->stage0.find(k);
       if (it == cache->stage0.end()) {
         auto t = NormalExponentTexture(s, mat, chain, key, *job, d);
         if (!t) return false;
         it = cache->stage0.emplace(k, std::move(*t)).first;
       }
-      b.texture = it->second;
+      stage0 = &it->second;
+      b.texture = it->second.texture;
+    } else if (stage == 1 && stage0 && !stage0->flag.empty()) {
+      b.texture = DiffuseFlagTexture(job->diffuse, stage0->flag, stage0->texture.width);
     } else {
       b.texture = ColorTexture(stage == 1 ? job->diffuse : job->specular,
                                stage == 1 ? "diffuse" : "specular");

@@ -55,7 +55,11 @@ struct Material {
   double n = 32;              // constant exponent (when no exponent map)
   TextureSpec exponent_map;   // per-pixel n (faceted, or a file of n values)
   int m = 8;
-  bool optimize = false;               // quantization-aware constants
+  bool optimize = false;  // quantization-aware constants
+  // A per-pixel exponent design of `ps1x pow table --per-pixel` ("best" included) instead of the
+  // article's chain: its Phong shader, A' texels and (for a split) the regime flag in the
+  // diffuse map's alpha. The design sets m. Empty: the article's chain.
+  std::string design;
   TextureSpec normal_map;              // kNone: uniform normals (0,0,1)
   TextureSpec diffuse_map;             // kNone: solid `diffuse`
   TextureSpec specular_map;            // kNone: solid `specular`

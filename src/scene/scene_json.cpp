@@ -7,6 +7,7 @@
 #include <set>
 
 #include "common/atomic_file.h"
+#include "power/design.h"
 #include "scene/scene.h"
 
 namespace ps1x::scene {
@@ -182,10 +183,19 @@ void ReadTexture(Reader& r, const json& j, const std::string& path, TextureSpec*
             fmt::format("expected n_min <= n_max, found {} > {}", t->n_min, t->n_max));
 }
 
+// The designs a material can name: those with a shared c (a texel c needs a channel the
+// Phong layout does not have), and "best".
+std::set<std::string> DesignChoices() {
+  std::set<std::string> out = {"best"};
+  for (const auto& d : power::NamedDesigns())
+    if (!d.texel_c) out.insert(d.name);
+  return out;
+}
+
 void ReadMaterial(Reader& r, const json& j, const std::string& path, Material* m) {
   if (!r.Keys(j, path,
-              {"shader", "use", "n", "exponent_map", "m", "optimize", "normal_map", "diffuse_map",
-               "specular_map", "ambient", "diffuse", "specular", "constants"}))
+              {"shader", "use", "n", "exponent_map", "m", "optimize", "design", "normal_map",
+               "diffuse_map", "specular_map", "ambient", "diffuse", "specular", "constants"}))
     return;
   r.String(j, path, "shader", &m->shader);
   r.String(j, path, "use", &m->use, {"phong", "spot"});
@@ -195,6 +205,7 @@ void ReadMaterial(Reader& r, const json& j, const std::string& path, Material* m
     r.Error("S005", path + ".m",
             fmt::format("expected a power of two (1, 2, 4, 8, 16), found {}", m->m));
   r.Bool(j, path, "optimize", &m->optimize);
+  r.String(j, path, "design", &m->design, DesignChoices());
   if (j.contains("exponent_map"))
     ReadTexture(r, j["exponent_map"], path + ".exponent_map", &m->exponent_map, true);
   if (j.contains("normal_map"))

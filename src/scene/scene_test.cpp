@@ -6,6 +6,7 @@
 #include <glm/geometric.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "scene/build.h"
 #include "scene/geometry.h"
 #include "scene/maps.h"
 #include "scene/raster.h"
@@ -77,7 +78,56 @@ INSTANTIATE_TEST_SUITE_P(
             R"({"lights":[{"direction":[0,0,1]}], "objects":[{"material":{"constants":{"c9":[0,0,0,0]}}}]})",
             "S003", "objects[0].material.constants.c9"},
         BadCase{R"({"lights":[{"direction":[0,0,1]}], "objects":[{"radius": -1, "material":{}}]})",
-                "S005", "objects[0].radius"}));
+                "S005", "objects[0].radius"},
+        BadCase{R"({"lights":[{"direction":[0,0,1]}], "objects":[{"material":{"design":"fast"}}]})",
+                "S005", "objects[0].material.design: expected one of article, article-opt, best"}));
+
+// A split design (4 (1 - x) for high n, 1 - x for low n, chosen per texel by a flag in the
+// diffuse map's alpha). With n = 8 everywhere the flag must pick the low regime: 4 (1 - x)
+// clamps to 1 below x = 3/4, so the high regime holds y(3/4) ~ (3/4)^8 = 0.100 at x = 0, where
+// x^8 = 0, an error above 0.1 that 1 - x does not have.
+const char* kSplitScene = R"({
+  "size": [24, 24],
+  "camera": {"eye": [0, 0, 4], "target": [0, 0, 0], "fov": 40},
+  "lights": [{"direction": [0.4, 0.5, 1]}],
+  "objects": [{"type": "sphere", "segments": 12, "rings": 6,
+    "material": {"design": "split", "diffuse": [0.5, 0.25, 1],
+                 "exponent_map": {"procedural": "faceted", "facets": 2, "n_min": 8, "n_max": 8,
+                                  "size": 8}}}]
+})";
+
+TEST(BuildScene, SplitDesign_LowExponentTakesTheLowRegime_FlagInDiffuseAlpha) {
+  Diagnostics d;
+  auto scene = ParseScene(kSplitScene, "split.json", &d);
+  ASSERT_TRUE(scene) << (d.empty() ? "" : FormatDiagnostic(d[0]));
+  auto jobs = BuildScene(*scene, {}, &d);
+  ASSERT_TRUE(jobs) << (d.empty() ? "" : FormatDiagnostic(d[0]));
+  ASSERT_EQ(jobs->jobs.size(), 1u);
+  const ObjectJob& job = jobs->jobs[0];
+  EXPECT_NE(job.shader_text.find("cnd r1.a, r0.a"), std::string::npos) << job.shader_text;
+  const StageBinding& t1 = job.inputs.stages[1];
+  ASSERT_TRUE(t1.bound);
+  ASSERT_EQ(t1.texture.texels.size(), 4u * 8 * 8);
+  for (size_t i = 0; i < t1.texture.texels.size(); i += 4) {
+    EXPECT_EQ(t1.texture.texels[i + 3], 0) << "texel " << i / 4;
+    // The diffuse colour is kept in rgb: round(255 (0.5, 0.25, 1)).
+    EXPECT_EQ(t1.texture.texels[i + 0], 128);
+    EXPECT_EQ(t1.texture.texels[i + 1], 64);
+    EXPECT_EQ(t1.texture.texels[i + 2], 255);
+  }
+}
+
+TEST(BuildScene, DesignWithoutExponentMap_S107) {
+  Diagnostics d;
+  auto scene = ParseScene(
+      R"({"lights":[{"direction":[0,0,1]}], "objects":[{"material":{"design":"best"}}]})", "d.json",
+      &d);
+  ASSERT_TRUE(scene);
+  EXPECT_FALSE(BuildScene(*scene, {}, &d));
+  ASSERT_FALSE(d.empty());
+  EXPECT_EQ(d.back().code, "S107");
+  EXPECT_NE(d.back().message.find("objects[0].material.design"), std::string::npos);
+}
 
 TEST(Tessellate, SphereFramesAreOrthonormalAndOnTheSurface) {
   Object o;
