@@ -299,6 +299,7 @@ BenchOptions QuickOptions(BenchOptions base) {
   base.catalog.ms = {8};
   base.catalog.profiles = {"nv2x", "r200"};
   base.catalog.per_pixel_rows = 4;
+  base.catalog.designs = {"split"};  // each design runs two exhaustive searches
   base.catalog.lut2d_step = 32;
   base.repeats = std::min(base.repeats, 3);
   base.warmup = 1;

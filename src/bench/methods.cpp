@@ -11,6 +11,7 @@
 #include "bench/measure.h"
 #include "bench/successive.h"
 #include "power/chain.h"
+#include "power/design.h"
 #include "power/quantize.h"
 #include "power/shader_gen.h"
 #include "power/translate.h"
@@ -201,6 +202,54 @@ void AddApprox(const CatalogOptions& o, const std::string& profile_name, int m, 
         x.n_codes.push_back(power::EncodeExponent(n, chain, maxn->max_n).value_or(0));
     }
   }
+  Check(&x);
+  out->push_back(x);
+}
+
+// A per-pixel design (power/design.h) as `ps1x pow shader --use plain --design` writes it: x in
+// stage 0, A' in stage 1 alpha (the row's code), a split's regime flag in stage 2 alpha (a
+// 1 x rows table). The rows sample n in [8, 116], the range the designs were searched over;
+// each row's A' and flag come from the same search as the shader's c (TranslateForDesign).
+void AddDesign(const CatalogOptions& o, const std::string& profile_name, const std::string& name,
+               std::vector<Method>* out) {
+  const power::Design* design = power::FindDesign(name);
+  if (!design) return;
+  Method x;
+  x.family = Family::kApprox;
+  x.profile = profile_name;
+  x.per_pixel = true;
+  x.m = design->m();
+  x.constants = "design " + design->name;
+  x.source = kSeedSource;
+  x.id = fmt::format("approx-design-{}@{}", design->name, profile_name);
+  x.label = fmt::format("{} pp", design->name);
+  x.realisation = "ps.1.1 design " + design->summary;
+  const double lo = 8, hi = 116;
+  x.ns =
+      SampleRange(lo, hi, std::max(1.0, std::ceil((hi - lo) / std::max(1, o.per_pixel_rows - 1))));
+  const Profile& profile = *FindBuiltinProfile(profile_name);
+  power::ShaderOptions so;
+  so.use = power::ShaderUse::kPlain;
+  so.profile = profile;
+  so.design = design->name;
+  so.n_min = lo;
+  so.n_max = hi;
+  Diagnostics d;
+  auto g = power::GeneratePowerShader(so, &d);
+  const std::vector<float> nf(x.ns.begin(), x.ns.end());
+  auto t = g ? power::TranslateForDesign(nf, 1, static_cast<int>(nf.size()), *design, lo, hi,
+                                         profile, &d)
+             : std::nullopt;
+  if (!g || !t) {
+    x.fits = false;
+    x.reason = FirstError(d, "the design search failed");
+    out->push_back(x);
+    return;
+  }
+  x.shader = g->text;
+  for (uint8_t a : t->alpha) x.n_codes.push_back(a);
+  if (!t->flag.empty())
+    x.tables.push_back({2, CodeTexture(std::vector<int>(t->flag.begin(), t->flag.end()))});
   Check(&x);
   out->push_back(x);
 }
@@ -408,6 +457,8 @@ std::vector<Method> BuildCatalog(const CatalogOptions& o) {
       for (bool per_pixel : {false, true})
         for (int m : o.ms)
           for (bool optimize : {false, true}) AddApprox(o, profile, m, per_pixel, optimize, &out);
+    if (wanted(Family::kApprox))
+      for (const std::string& design : o.designs) AddDesign(o, profile, design, &out);
     if (wanted(Family::kLut1d)) AddLut1d(o, profile, false, &out);
     if (wanted(Family::kLut2d)) AddLut2d(o, profile, &out);
     if (wanted(Family::kSuccessive)) AddSuccessive(o, profile, &out);

@@ -62,6 +62,9 @@ struct CatalogOptions {
   std::vector<std::string> profiles = {"nv2x", "r200", "float"};
   int per_pixel_rows = 16;  // exponents sampled per per-pixel range (at most)
   int lut2d_step = 1;       // the 2D table's sweep samples n = 1, 1 + step, ... 255
+  // Per-pixel designs of `ps1x pow table --per-pixel` (power/design.h), approx family, each
+  // over n in [8, 116] on every profile (a float profile has no grid to search: not fitting).
+  std::vector<std::string> designs = {"article", "article-opt", "pre2", "pre2-r200", "split"};
   std::vector<Family> families = {Family::kExact, Family::kApprox,     Family::kLut1d,
                                   Family::kLut2d, Family::kSuccessive, Family::kSchlick};
 };

@@ -13,10 +13,12 @@ namespace {
 
 // The fits and constant searches cost seconds for the whole catalogue (CTest runs each test in
 // its own process), so each test builds only the families and m it looks at.
-std::vector<Method> SmallCatalog(std::vector<Family> families = {}, std::vector<int> ms = {}) {
+std::vector<Method> SmallCatalog(std::vector<Family> families = {}, std::vector<int> ms = {},
+                                 std::vector<std::string> designs = {}) {
   CatalogOptions o;
   o.per_pixel_rows = 3;  // keep the per-pixel constant search short
   o.lut2d_step = 64;
+  o.designs = designs;  // each design runs two exhaustive searches per profile
   if (!families.empty()) o.families = families;
   if (!ms.empty()) o.ms = ms;
   return BuildCatalog(o);
@@ -126,6 +128,33 @@ TEST(Catalog, PerPixel_OneCodePerRow_RangeFromMToMaxN) {
   EXPECT_EQ(m->ns.front(), 8);
   EXPECT_EQ(m->ns.back(), 116);  // floor(MaxN = 116.34), technique.md 3
   EXPECT_EQ(m->texture_stages, 2);
+}
+
+// The split design on nv2x: the target is a worst max error of 0.03 over n in [8, 116];
+// its sweep on the reference, read as 8-bit outputs, must stay within it (plus half an 8-bit
+// step for the render target's rounding) against x^n in double at every row and level.
+TEST(Catalog, DesignSplit_SweepWithinTheTarget_FlagTableAtStageTwo) {
+  const auto catalog = SmallCatalog({Family::kApprox}, {8}, {"split"});
+  const Method* m = Find(catalog, "approx-design-split@nv2x");
+  ASSERT_TRUE(m && m->fits) << (m ? m->reason : "");
+  EXPECT_EQ(m->ns.front(), 8);
+  EXPECT_EQ(m->ns.back(), 116);
+  EXPECT_EQ(m->texture_stages, 3);  // x, A', the regime flag
+  ASSERT_EQ(m->tables.size(), 1u);
+  EXPECT_EQ(m->tables[0].stage, 2);
+  std::vector<int> got = Sweep8(*m);
+  ASSERT_EQ(got.size(), 256u * m->ns.size());
+  double worst = 0;
+  for (size_t row = 0; row < m->ns.size(); ++row)
+    for (int k = 0; k < 256; ++k)
+      worst = std::max(worst, std::fabs(got[row * 256 + static_cast<size_t>(k)] / 255.0 -
+                                        std::pow(k / 255.0, m->ns[row])));
+  EXPECT_LE(worst, 0.03 + 0.5 / 255);
+  // A float profile has no grid to search: the design is listed as not fitting, with a reason.
+  const Method* f = Find(catalog, "approx-design-split@float");
+  ASSERT_TRUE(f);
+  EXPECT_FALSE(f->fits);
+  EXPECT_FALSE(f->reason.empty());
 }
 
 TEST(Sphere, LevelsAndRows_ByHand) {
