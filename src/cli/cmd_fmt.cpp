@@ -28,7 +28,7 @@ int RunFmt(const FmtOptions& o) {
   if (!ReadFileLimited(o.input, kMaxShaderBytes, &text, &reason)) return UsageError(reason);
   const ParseResult parsed = Parse(text, o.input);
   for (const auto& d : parsed.diagnostics) fmt::print(stderr, "{}\n", FormatDiagnostic(d, text));
-  if (!parsed.program) return kExitUsage;
+  if (!parsed.program) return kExitCheckFailed;  // an invalid shader, as `ps1x check` says
   const std::string canonical = Print(*parsed.program);
   if (o.check) {
     if (canonical == text) return kExitOk;
@@ -40,7 +40,7 @@ int RunFmt(const FmtOptions& o) {
     return kExitOk;
   }
   const std::string error = WriteFileAtomic(o.output, canonical);
-  if (!error.empty()) return UsageError(fmt::format("cannot write '{}': {}", o.output, error));
+  if (!error.empty()) return UsageError(error);  // names the file
   return kExitOk;
 }
 

@@ -17,6 +17,7 @@
 #include "engine/engine.h"
 #include "image/compare.h"
 #include "image/image_io.h"
+#include "profile/profile.h"
 #include "scene/render.h"
 #include "scene/scene.h"
 
@@ -91,10 +92,21 @@ int Run(const RenderFlags& f) {
       return UsageError(
           fmt::format("-o: expected a .png, .tif or .exr file, found '{}'", f.output));
   }
-  if (!f.dump.empty() && fs::exists(f.dump) && !f.force)
-    return UsageError(
-        fmt::format("--dump: '{}' already exists (use --force to write into it)", f.dump));
+  // -o and --dump appear together or not at all; the dump folder is claimed now, atomically.
+  OutputBatch outputs;
+  std::string dump_root;
+  if (!f.dump.empty()) {
+    if (std::string why = outputs.AddDirectory(f.dump, f.force, &dump_root); !why.empty())
+      return UsageError("--dump: " + why);
+  }
 
+  if (!f.profile.empty()) {  // a flag value: its own error, not the scene's
+    Diagnostics pd;
+    if (!ResolveProfile(f.profile, &pd))
+      return UsageError("--profile: " + (pd.empty()           ? "cannot use '" + f.profile + "'"
+                                         : pd[0].file.empty() ? pd[0].message
+                                                              : FormatDiagnostic(pd[0])));
+  }
   scene::RenderOptions options;
   options.build.profile = f.profile;
   options.engine = *engine;
@@ -161,7 +173,7 @@ int Run(const RenderFlags& f) {
     objects.push_back(o);
     if (!f.dump.empty()) {
       std::string dir =
-          (fs::path(f.dump) / fmt::format("{:02d}_{}", job.object, Sanitize(job.name))).string();
+          (fs::path(dump_root) / fmt::format("{:02d}_{}", job.object, Sanitize(job.name))).string();
       engine::DumpRequest req;
       req.program = &job.program;
       req.profile = &job.profile;
@@ -183,13 +195,17 @@ int Run(const RenderFlags& f) {
     std::error_code ec;
     if (fs::path(f.output).has_parent_path())
       fs::create_directories(fs::path(f.output).parent_path(), ec);
-    std::string why = WriteImage(f.output, ToImage(render->image, w, h, exr ? 4 : 3),
-                                 exr ? PixelType::kFloat : PixelType::kUint8);
+    std::string why = outputs.Add(f.output, [&](const std::string& file) {
+      return WriteImageInto(file, f.output, ToImage(render->image, w, h, exr ? 4 : 3),
+                            exr ? PixelType::kFloat : PixelType::kUint8);
+    });
     if (!why.empty()) return UsageError(fmt::format("-o: {}", why));
     files["image"] = f.output;
     if (f.compare_exact) {
       std::string exact_path = WithSuffix(f.output, "_exact", ".png");
-      why = WriteImage(exact_path, ToImage(exact, w, h), PixelType::kUint8);
+      why = outputs.Add(exact_path, [&](const std::string& file) {
+        return WriteImageInto(file, exact_path, ToImage(exact, w, h), PixelType::kUint8);
+      });
       std::string reason;
       // Against what the 8-bit target shows: r200's registers reach 8, the target clamps at 1.
       std::vector<glm::vec4> shown = render->image;
@@ -221,9 +237,10 @@ int Run(const RenderFlags& f) {
   if (!f.dump.empty()) {
     summary["dump"] = f.dump;
     std::string why =
-        WriteFileAtomic((fs::path(f.dump) / "render.json").string(), summary.dump(2) + "\n");
+        WriteFileAtomic((fs::path(dump_root) / "render.json").string(), summary.dump(2) + "\n");
     if (!why.empty()) return UsageError(fmt::format("--dump: {}", why));
   }
+  if (std::string why = outputs.Commit(); !why.empty()) return UsageError(why);
   if (f.json) {
     fmt::print("{}\n", summary.dump(2));
   } else {

@@ -144,7 +144,8 @@ void PlaneMasks(const Program& p, unsigned* colors, unsigned* texcoords) {
 // ---------------------------------------------------------------------------------------------
 // -o: the final r0.
 
-std::string WriteOutput(const std::string& path, const RunResult& run, const Profile& profile) {
+std::string WriteOutput(const std::string& file, const std::string& path, const RunResult& run,
+                        const Profile& profile) {
   std::string lower = path;
   std::transform(lower.begin(), lower.end(), lower.begin(),
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
@@ -167,7 +168,7 @@ std::string WriteOutput(const std::string& path, const RunResult& run, const Pro
               : static_cast<float>(RegisterToUnorm8(count, profile)) / 255.0f;
     }
   }
-  return WriteImage(path, img, exr ? PixelType::kFloat : PixelType::kUint8);
+  return WriteImageInto(file, path, img, exr ? PixelType::kFloat : PixelType::kUint8);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -315,9 +316,13 @@ int RunCommand(const RunFlags& flags) {
   }
   if (!validation.valid()) return kExitCheckFailed;
 
-  if (!o.dump.empty() && fs::exists(o.dump) && !o.force)
-    return UsageError(
-        fmt::format("--dump: '{}' already exists (use --force to write into it)", o.dump));
+  // -o and --dump appear together or not at all; the dump folder is claimed now, atomically.
+  OutputBatch outputs;
+  std::string dump_dir;
+  if (!o.dump.empty()) {
+    if (std::string why = outputs.AddDirectory(o.dump, o.force, &dump_dir); !why.empty())
+      return UsageError("--dump: " + why);
+  }
 
   const Plan plan = MakePlan(program);
   unsigned color_mask = 0, texcoord_mask = 0;
@@ -333,7 +338,9 @@ int RunCommand(const RunFlags& flags) {
   const RunResult& run = out->result;
 
   if (!o.output.empty()) {
-    std::string why = WriteOutput(o.output, run, *profile);
+    std::string why = outputs.Add(o.output, [&](const std::string& file) {
+      return WriteOutput(file, o.output, run, *profile);
+    });
     if (!why.empty()) return UsageError(fmt::format("-o: {}", why));  // names the file
   }
   json manifest;
@@ -345,9 +352,10 @@ int RunCommand(const RunFlags& flags) {
     dump.extra = {{"shader", o.shader},
                   {"engine", EngineName(o.engine)},
                   {"backend", BackendName(o.backend)}};
-    std::string why = engine::WriteDump(o.dump, dump, &manifest);
+    std::string why = engine::WriteDump(dump_dir, dump, &manifest);
     if (!why.empty()) return UsageError(fmt::format("--dump: {}", why));
   }
+  if (std::string why = outputs.Commit(); !why.empty()) return UsageError(why);
 
   if (o.json) {
     json stages = json::array();

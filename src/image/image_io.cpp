@@ -1,12 +1,16 @@
 #include "image/image_io.h"
 
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
+#include <fcntl.h>
 #include <fmt/format.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <filesystem>
 #include <memory>
 
@@ -18,6 +22,31 @@ namespace ps1x {
 namespace {
 
 namespace fs = std::filesystem;
+
+// libpng prints "libpng error: ..." on stderr before OIIO reports the same text as an error: while
+// a decoder or encoder runs, stderr goes nowhere, so the reason ps1x prints is the one line.
+class QuietStderr {
+ public:
+  QuietStderr() {
+    std::fflush(stderr);
+    saved_ = dup(2);
+    int null = open("/dev/null", O_WRONLY | O_CLOEXEC);
+    if (saved_ >= 0 && null >= 0) dup2(null, 2);
+    if (null >= 0) close(null);
+  }
+  ~QuietStderr() {
+    std::fflush(stderr);
+    if (saved_ >= 0) {
+      dup2(saved_, 2);
+      close(saved_);
+    }
+  }
+  QuietStderr(const QuietStderr&) = delete;
+  QuietStderr& operator=(const QuietStderr&) = delete;
+
+ private:
+  int saved_ = -1;
+};
 
 // OIIO error strings may span lines; a reason is one line.
 std::string OneLine(std::string s) {
@@ -57,21 +86,30 @@ bool KnownReaderExtension(const std::string& path) {
 // Opens `path` for reading, sorting failures into the reasons a user can act on: the file is
 // missing, its format is unknown to OIIO, or it claims a known format but cannot be decoded.
 std::unique_ptr<OIIO::ImageInput> OpenForRead(const std::string& path, std::string* reason) {
-  std::error_code ec;
-  if (!fs::exists(path, ec)) {
-    *reason = fmt::format("cannot read '{}': no such file", path);
-    return nullptr;
-  }
-  if (fs::is_directory(path, ec)) {
-    *reason = fmt::format("cannot read '{}': is a directory", path);
+  // Only regular files of a bounded size reach a decoder (a device or a pipe would never end).
+  if (std::string why = CheckRegularInput(path, kMaxImageFileBytes); !why.empty()) {
+    *reason = why;
     return nullptr;
   }
   // PNG, TIFF and TGA readers premultiply colour by alpha by default; the hardware sampled the
   // stored bytes, and a dump or golden must read back what was written, so ask for them as stored.
   OIIO::ImageSpec config;
   config.attribute("oiio:UnassociatedAlpha", 1);
-  auto in = OIIO::ImageInput::open(path, &config);
-  if (in) return in;
+  std::unique_ptr<OIIO::ImageInput> in;
+  {
+    QuietStderr quiet;
+    in = OIIO::ImageInput::open(path, &config);
+  }
+  if (in) {
+    // The header's dimensions, checked before a single pixel is allocated or decoded.
+    const OIIO::ImageSpec& spec = in->spec();
+    if (std::string why = CheckImageSize(spec.width, spec.height, std::max(spec.depth, 1));
+        !why.empty()) {
+      *reason = fmt::format("cannot read '{}': {}", path, why);
+      return nullptr;
+    }
+    return in;
+  }
   std::string oiio_error = OneLine(OIIO::geterror());
   if (!KnownReaderExtension(path)) {
     *reason = fmt::format("cannot read '{}': unsupported image format (extension '{}')", path,
@@ -156,6 +194,17 @@ const FormatRow& RowFor(TexelFormat f) {
 
 }  // namespace
 
+std::string CheckImageSize(long long width, long long height, long long depth) {
+  if (width > kMaxImageSide || height > kMaxImageSide || depth > kMaxImageSide)
+    return fmt::format("{}x{}{} is larger than the limit of {} pixels per side", width, height,
+                       depth > 1 ? fmt::format("x{}", depth) : "", kMaxImageSide);
+  if (width * height * depth > kMaxImagePixels)
+    return fmt::format("{}x{}{} is {} pixels, more than the limit of {}", width, height,
+                       depth > 1 ? fmt::format("x{}", depth) : "", width * height * depth,
+                       kMaxImagePixels);
+  return {};
+}
+
 std::optional<FloatImage> ReadImage(const std::string& path, std::string* reason) {
   std::string local_reason;
   if (!reason) reason = &local_reason;
@@ -177,7 +226,12 @@ std::optional<FloatImage> ReadImage(const std::string& path, std::string* reason
   img.height = spec.height;
   img.channels = spec.nchannels;
   img.pixels.resize(static_cast<size_t>(img.width) * img.height * img.channels);
-  if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, img.pixels.data())) {
+  bool ok;
+  {
+    QuietStderr quiet;
+    ok = in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, img.pixels.data());
+  }
+  if (!ok) {
     std::string e = OneLine(in->geterror());
     *reason = fmt::format("cannot read '{}': corrupt file ({})", path,
                           e.empty() ? "pixel data could not be decoded" : e);
@@ -224,6 +278,7 @@ std::optional<Texture> ReadTexture(const std::string& path, TexelFormat format,
   const int nch = spec.nchannels;
   std::vector<uint8_t> file8(count * nch);
   bool ok;
+  QuietStderr quiet;
   if (is16) {
     std::vector<uint16_t> file16(count * nch);
     ok = in->read_image(0, 0, 0, nch, OIIO::TypeDesc::UINT16, file16.data());
@@ -311,57 +366,80 @@ std::string WriteImageWithSpec(const std::string& path, const FloatImage& img, P
                          fs::path(path).extension().string());
     }
   }
-  return WriteAtomicWith(path, [&](const std::string& tmp) -> std::string {
-    auto out = OIIO::ImageOutput::create(tmp);
-    if (!out) {
-      OIIO::geterror();
-      return fmt::format("cannot write '{}': no writer for its extension", path);
-    }
-    OIIO::ImageSpec spec(img.width, img.height, img.channels, ToOiio(type));
-    if (!channel_names.empty()) spec.channelnames = channel_names;
-    // The values are stored as given: PNG's writer would otherwise treat them as premultiplied
-    // and divide colour by alpha.
-    spec.attribute("oiio:UnassociatedAlpha", 1);
-    if (adjust) adjust(spec);
-    // 8-bit files hold what an 8-bit render target would: clamp to [0,1], round to nearest
-    // (NaN stores 0). Converting here, not in OIIO, keeps the rule in one visible place.
-    std::vector<uint8_t> bytes;
-    const void* data = img.pixels.data();
-    OIIO::TypeDesc data_type = OIIO::TypeDesc::FLOAT;
-    if (type == PixelType::kUint8) {
-      bytes.resize(n);
-      std::transform(img.pixels.begin(), img.pixels.end(), bytes.begin(), [](float v) {
-        float c = std::isnan(v) ? 0.0f : std::clamp(v, 0.0f, 1.0f);
-        return static_cast<uint8_t>(std::lround(c * 255.0f));
-      });
-      data = bytes.data();
-      data_type = OIIO::TypeDesc::UINT8;
-    }
-    if (!out->open(tmp, spec)) {
-      return fmt::format("cannot write '{}': {}", path, OneLine(out->geterror()));
-    }
-    // Writers fall back to a type they support (PNG: float -> uint8) without a word; a register
-    // dump or golden must hold what was asked for, so refuse instead.
-    if (out->spec().format != spec.format) {
-      std::string stored = out->spec().format.c_str();
-      // Finish the temp file before it is removed: closing an empty PNG makes libpng print.
-      out->write_image(data_type, data);
-      out->close();
-      return fmt::format(
-          "cannot write '{}': {} files cannot hold {} pixels (they would be stored "
-          "as {}); use .exr or .tif for float, .png for 8-bit",
-          path, out->format_name(), spec.format.c_str(), stored);
-    }
-    if (!out->write_image(data_type, data)) {
-      std::string e = OneLine(out->geterror());
-      out->close();
-      return fmt::format("cannot write '{}': {}", path, e.empty() ? "write failed" : e);
-    }
-    if (!out->close()) {
-      return fmt::format("cannot write '{}': {}", path, OneLine(out->geterror()));
-    }
-    return {};
+  return WriteAtomicWith(path, [&](const std::string& tmp) {
+    return EncodeImage(tmp, path, img, type, channel_names, adjust);
   });
+}
+
+std::string EncodeImage(const std::string& tmp, const std::string& path, const FloatImage& img,
+                        PixelType type, const std::vector<std::string>& channel_names,
+                        const std::function<void(OIIO::ImageSpec&)>& adjust) {
+  const size_t n = static_cast<size_t>(img.width) * img.height * img.channels;
+  QuietStderr quiet;
+  auto out = OIIO::ImageOutput::create(tmp);
+  if (!out) {
+    OIIO::geterror();
+    return fmt::format("cannot write '{}': no writer for its extension", path);
+  }
+  OIIO::ImageSpec spec(img.width, img.height, img.channels, ToOiio(type));
+  if (!channel_names.empty()) spec.channelnames = channel_names;
+  // The values are stored as given: PNG's writer would otherwise treat them as premultiplied
+  // and divide colour by alpha.
+  spec.attribute("oiio:UnassociatedAlpha", 1);
+  if (adjust) adjust(spec);
+  // 8-bit files hold what an 8-bit render target would: clamp to [0,1], round to nearest
+  // (NaN stores 0). Converting here, not in OIIO, keeps the rule in one visible place.
+  std::vector<uint8_t> bytes;
+  const void* data = img.pixels.data();
+  OIIO::TypeDesc data_type = OIIO::TypeDesc::FLOAT;
+  if (type == PixelType::kUint8) {
+    bytes.resize(n);
+    std::transform(img.pixels.begin(), img.pixels.end(), bytes.begin(), [](float v) {
+      float c = std::isnan(v) ? 0.0f : std::clamp(v, 0.0f, 1.0f);
+      return static_cast<uint8_t>(std::lround(c * 255.0f));
+    });
+    data = bytes.data();
+    data_type = OIIO::TypeDesc::UINT8;
+  }
+  // Writers that can encode into memory do (PNG: libpng does not report a failed fwrite, so a
+  // full disk would leave a truncated file); the bytes then go to disk with every write checked.
+  std::vector<unsigned char> bytes_out;
+  std::unique_ptr<OIIO::Filesystem::IOVecOutput> proxy;
+  std::vector<unsigned char>* encoded = nullptr;
+  if (out->supports("ioproxy")) {
+    proxy = std::make_unique<OIIO::Filesystem::IOVecOutput>(bytes_out);
+    out->set_ioproxy(proxy.get());
+    encoded = &bytes_out;
+  }
+  if (!out->open(tmp, spec)) {
+    return fmt::format("cannot write '{}': {}", path, OneLine(out->geterror()));
+  }
+  // Writers fall back to a type they support (PNG: float -> uint8) without a word; a register
+  // dump or golden must hold what was asked for, so refuse instead.
+  if (out->spec().format != spec.format) {
+    std::string stored = out->spec().format.c_str();
+    // Finish the temp file before it is removed: closing an empty PNG makes libpng print.
+    out->write_image(data_type, data);
+    out->close();
+    return fmt::format(
+        "cannot write '{}': {} files cannot hold {} pixels (they would be stored as {}); {}", path,
+        out->format_name(), spec.format.c_str(), stored,
+        type == PixelType::kUint8 ? "use .png or .tif for 8-bit pixels"
+                                  : "use .exr or .tif for float pixels");
+  }
+  if (!out->write_image(data_type, data)) {
+    std::string e = OneLine(out->geterror());
+    out->close();
+    return fmt::format("cannot write '{}': {}", path, e.empty() ? "write failed" : e);
+  }
+  if (!out->close()) {
+    return fmt::format("cannot write '{}': {}", path, OneLine(out->geterror()));
+  }
+  if (encoded) {
+    if (std::string why = WriteBytes(tmp, encoded->data(), encoded->size()); !why.empty())
+      return fmt::format("cannot write '{}': {}", path, why);
+  }
+  return {};
 }
 
 }  // namespace image_detail
@@ -373,6 +451,14 @@ std::string WriteImageWithNames(const std::string& path, const FloatImage& img, 
 
 std::string WriteImage(const std::string& path, const FloatImage& img, PixelType type) {
   return image_detail::WriteImageWithSpec(path, img, type, {}, nullptr);
+}
+
+std::string WriteImageInto(const std::string& file, const std::string& path, const FloatImage& img,
+                           PixelType type) {
+  if (img.width <= 0 || img.height <= 0 || img.channels <= 0 ||
+      img.pixels.size() != static_cast<size_t>(img.width) * img.height * img.channels)
+    return fmt::format("cannot write '{}': empty or inconsistent image", path);
+  return image_detail::EncodeImage(file, path, img, type, {}, nullptr);
 }
 
 }  // namespace ps1x

@@ -9,6 +9,16 @@
 
 namespace ps1x {
 
+// Limits on every image read (README "Limits"): checked from the file's header before any pixel
+// is allocated, so a small file claiming 30000x30000 is refused at once.
+constexpr long long kMaxImageSide = 16384;            // pixels per side
+constexpr long long kMaxImagePixels = 8192LL * 8192;  // width * height (* depth)
+constexpr size_t kMaxImageFileBytes = size_t{1} << 30;
+
+// "" if an image of these dimensions is within the limits, else what is wrong ("30000x30000 is
+// larger than the limit of 16384 pixels per side").
+std::string CheckImageSize(long long width, long long height, long long depth = 1);
+
 // A float image, channels interleaved, row-major from the top row.
 struct FloatImage {
   int width = 0, height = 0, channels = 0;
@@ -36,6 +46,11 @@ enum class PixelType { kUint8, kHalf, kFloat };
 // (float in .png, 8-bit in .exr) is an error, not a silent conversion. Values are stored as given
 // (never premultiplied by alpha). Returns an empty string or a one-line reason.
 std::string WriteImage(const std::string& path, const FloatImage& img, PixelType type);
+
+// As WriteImage, into `file` directly (a temporary file of an OutputBatch, common/atomic_file.h);
+// the format follows `path`'s extension as `file` ends the same way, and messages name `path`.
+std::string WriteImageInto(const std::string& file, const std::string& path, const FloatImage& img,
+                           PixelType type);
 
 // As WriteImage, naming the channels in the file (EXR keeps them: "r0.r", "t1.g"); empty names
 // keep OIIO's defaults (R, G, B, A, ...). The count must match img.channels.

@@ -23,4 +23,9 @@ std::string WriteImageWithSpec(const std::string& path, const FloatImage& img, P
                                const std::vector<std::string>& channel_names,
                                const std::function<void(OIIO::ImageSpec&)>& adjust);
 
+// Encodes img into the file `tmp` (not atomic: the caller's temporary file); messages name `path`.
+std::string EncodeImage(const std::string& tmp, const std::string& path, const FloatImage& img,
+                        PixelType type, const std::vector<std::string>& channel_names,
+                        const std::function<void(OIIO::ImageSpec&)>& adjust);
+
 }  // namespace ps1x::image_detail
