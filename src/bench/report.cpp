@@ -1,10 +1,15 @@
 #include "bench/report.h"
 
 #include <fmt/format.h>
+#include <spawn.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <numeric>
 
@@ -93,9 +98,16 @@ std::string NRange(const Method& m) {
   return fmt::format("{:g}..{:g} ({} rows)", m.ns.front(), m.ns.back(), m.ns.size());
 }
 
-std::string Quote(const std::string& s) {  // a gnuplot double-quoted string
+// A gnuplot double-quoted string that can only be text: gnuplot runs `...` as a shell command even
+// inside double quotes, so a backquote becomes ', and a line break (which would end the command)
+// a space.
+std::string Quote(const std::string& s) {
   std::string out = "\"";
-  for (char c : s) out += (c == '"' || c == '\\') ? std::string("\\") + c : std::string(1, c);
+  for (char c : s) {
+    if (c == '`') c = '\'';
+    if (c == '\n' || c == '\r') c = ' ';
+    out += (c == '"' || c == '\\') ? std::string("\\") + c : std::string(1, c);
+  }
   return out + "\"";
 }
 
@@ -418,27 +430,78 @@ std::string PlotScript(const BenchReport& r, const std::string& png_path) {
   return s;
 }
 
+namespace {
+
+namespace fs = std::filesystem;
+
+// Runs `gnuplot SCRIPT` without a shell (posix_spawnp, arguments as given: no name is ever
+// interpreted), its output collected for the error message. "" or a reason.
+std::string RunGnuplot(const std::string& gnuplot, const std::string& script) {
+  int out[2];
+  if (pipe(out) != 0) return "cannot start " + gnuplot + ": no pipe";
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_adddup2(&actions, out[1], 1);
+  posix_spawn_file_actions_adddup2(&actions, out[1], 2);
+  posix_spawn_file_actions_addclose(&actions, out[0]);
+  std::vector<char*> argv{const_cast<char*>(gnuplot.c_str()), const_cast<char*>(script.c_str()),
+                          nullptr};
+  pid_t pid = 0;
+  int err = posix_spawnp(&pid, gnuplot.c_str(), &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  close(out[1]);
+  if (err != 0) {
+    close(out[0]);
+    return fmt::format("cannot start '{}': {}", gnuplot, std::strerror(err));
+  }
+  std::string output;
+  char buf[512];
+  for (ssize_t n; (n = read(out[0], buf, sizeof buf)) != 0;) {
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) break;
+    if (output.size() < 4096) output.append(buf, static_cast<size_t>(n));
+  }
+  close(out[0]);
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (WIFEXITED(status) && WEXITSTATUS(status) == 0) return "";
+  std::string first = output.substr(0, output.find('\n'));
+  return fmt::format("{} failed (status {}){}", gnuplot,
+                     WIFEXITED(status) ? WEXITSTATUS(status) : -1,
+                     first.empty() ? "" : ": " + first);
+}
+
+}  // namespace
+
 std::string WritePlot(const BenchReport& r, const std::string& png_path,
                       const std::string& gnuplot) {
+  std::string ext = fs::path(png_path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (ext != ".png")
+    return fmt::format("cannot write '{}': the chart is a PNG, use a .png name", png_path);
   return WriteAtomicWith(png_path, [&](const std::string& tmp) -> std::string {
-    std::string script_path = tmp + ".gp";
-    std::string why = WriteFileAtomic(script_path, PlotScript(r, tmp));
-    if (!why.empty()) return why;
-    std::string cmd = gnuplot + " " + Quote(script_path) + " 2>&1";
-    std::string output;
-    FILE* pipe = popen(cmd.c_str(), "r");
-    if (!pipe) return "cannot start " + gnuplot;
-    char buf[512];
-    while (fgets(buf, sizeof buf, pipe)) output += buf;
-    int status = pclose(pipe);
-    std::remove(script_path.c_str());
-    if (status != 0 || !std::ifstream(tmp).good()) {
-      std::string first = output.substr(0, output.find('\n'));
-      return fmt::format("{} failed (status {}){}", gnuplot,
-                         WIFEXITED(status) ? WEXITSTATUS(status) : -1,
-                         first.empty() ? "" : ": " + first);
+    // gnuplot writes to a private name made of digits only (never the user's file name), which
+    // is then copied into the temporary file with every write checked.
+    static int counter = 0;
+    const std::string base =
+        (fs::temp_directory_path() /
+         fmt::format("ps1x_plot_{}_{}", static_cast<long>(getpid()), counter++))
+            .string();
+    const std::string chart = base + ".png", script = base + ".gp";
+    std::string why = WriteFileAtomic(script, PlotScript(r, chart));
+    if (why.empty()) why = RunGnuplot(gnuplot, script);
+    std::string bytes, ignored;
+    if (why.empty() && !ReadFileLimited(chart, size_t{1} << 28, &bytes, &ignored))
+      why = fmt::format("{} wrote no chart", gnuplot);
+    if (why.empty()) {
+      why = WriteBytes(tmp, bytes.data(), bytes.size());
+      if (!why.empty()) why = fmt::format("cannot write '{}': {}", png_path, why);
     }
-    return "";
+    std::remove(script.c_str());
+    std::remove(chart.c_str());
+    return why;
   });
 }
 
