@@ -8,6 +8,7 @@
 #include <system_error>
 
 #include "common/atomic_file.h"
+#include "common/json_scan.h"
 
 namespace ps1x::golden {
 
@@ -141,6 +142,10 @@ std::optional<GoldenCase> LoadCase(const std::string& root, const std::string& n
   std::string text, why;
   if (!ReadFileLimited(file, kMaxCaseBytes, &text, &why)) {
     *reason = fmt::format("{}: {}", file, why);
+    return std::nullopt;
+  }
+  if (std::string bad = PrescanJson(text); !bad.empty()) {
+    *reason = fmt::format("{}: {}", file, bad);
     return std::nullopt;
   }
   json j = json::parse(text, nullptr, /*allow_exceptions=*/false);

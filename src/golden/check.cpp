@@ -281,7 +281,14 @@ CaseOutcome CheckCase(const GoldenCase& c, engine::EngineKind engine_kind, engin
   const std::string ref_dir = ReferenceDir(c, o.variant);
   std::string stage_error;
   o.divergence = FirstDivergentStage(*render, ref_dir, &stage_error);
-  if (!stage_error.empty()) o.reasons.push_back("stage dumps: " + stage_error);
+  if (!stage_error.empty()) {
+    // A stored stage dump that cannot be read is a corrupt fixture (exit 2), not a warning.
+    o.verdict = Verdict::kFail;
+    o.input_error = true;
+    o.error = "stage dumps: " + stage_error;
+    o.reasons.push_back(o.error);
+    return o;
+  }
   if (o.verdict == Verdict::kFail && render->stages.empty() && c.stages &&
       fs::exists(fs::path(ref_dir) / kStagesDir / kStageIndexFile))
     o.reasons.push_back(

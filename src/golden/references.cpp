@@ -12,6 +12,7 @@
 #include <system_error>
 
 #include "common/atomic_file.h"
+#include "common/json_scan.h"
 #include "image/compare.h"
 
 namespace ps1x::golden {
@@ -144,6 +145,10 @@ std::optional<std::vector<StageEntry>> ReadStageIndex(const std::string& ref_dir
   std::string text, why;
   if (!ReadFileLimited(path, kMaxJsonBytes, &text, &why)) {
     *reason = fmt::format("{}", why);
+    return std::nullopt;
+  }
+  if (std::string bad = PrescanJson(text); !bad.empty()) {
+    *reason = fmt::format("{}: {}", path, bad);
     return std::nullopt;
   }
   json j = json::parse(text, nullptr, false);

@@ -8,6 +8,7 @@
 #include <set>
 
 #include "common/atomic_file.h"
+#include "common/json_scan.h"
 
 namespace ps1x {
 
@@ -119,10 +120,14 @@ std::optional<Profile> LoadProfileFile(const std::string& path, Diagnostics* dia
     Err(diags, path, "R001", why);
     return std::nullopt;
   }
+  if (std::string bad = PrescanJson(text); !bad.empty()) {
+    Err(diags, path, "R002", bad);
+    return std::nullopt;
+  }
   json j;
   try {
     j = json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {
     Err(diags, path, "R002",
         fmt::format("expected a JSON object, found invalid JSON: {}", e.what()));
     return std::nullopt;
@@ -164,7 +169,7 @@ std::optional<Profile> LoadProfileFile(const std::string& path, Diagnostics* dia
     }
     if (!j[key].is_number_integer()) {
       Err(diags, path, "R005",
-          fmt::format("'{}': expected an integer, found {}", key, j[key].dump()));
+          fmt::format("'{}': expected an integer, found {}", key, Excerpt(j[key].dump())));
       return;
     }
     long v = j[key].get<long>();
@@ -178,7 +183,7 @@ std::optional<Profile> LoadProfileFile(const std::string& path, Diagnostics* dia
     if (!j.contains(key)) return;
     if (!j[key].is_boolean())
       Err(diags, path, "R005",
-          fmt::format("'{}': expected true or false, found {}", key, j[key].dump()));
+          fmt::format("'{}': expected true or false, found {}", key, Excerpt(j[key].dump())));
     else
       *out = j[key].get<bool>();
   };

@@ -3,10 +3,12 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <glm/geometric.hpp>
 #include <nlohmann/json.hpp>
 #include <set>
 
 #include "common/atomic_file.h"
+#include "common/json_scan.h"
 #include "scene/scene.h"
 
 namespace ps1x::scene {
@@ -20,7 +22,11 @@ class Reader {
   Reader(std::string file, Diagnostics* diags) : m_file(std::move(file)), m_diags(diags) {}
 
   void Error(const std::string& code, const std::string& path, const std::string& what) {
-    m_diags->push_back({Severity::kError, code, m_file, {}, fmt::format("{}: {}", path, what)});
+    m_diags->push_back({Severity::kError,
+                        code,
+                        m_file,
+                        {},
+                        fmt::format("{}: {}", path.empty() ? "(top level)" : path, what)});
   }
 
   // Reports keys of `j` outside `allowed`. False if `j` is not an object.
@@ -124,10 +130,7 @@ class Reader {
   static std::string Join(const std::string& path, const std::string& key) {
     return path.empty() ? key : path + "." + key;
   }
-  static std::string Show(const json& v) {
-    std::string s = v.dump();
-    return s.size() > 60 ? s.substr(0, 57) + "..." : s;
-  }
+  static std::string Show(const json& v) { return Excerpt(v.dump()); }
 
  private:
   std::string m_file;
@@ -261,10 +264,14 @@ void ReadObject(Reader& r, const json& j, const std::string& path, Object* o) {
 
 std::optional<Scene> ParseScene(const std::string& text, const std::string& file,
                                 Diagnostics* diags) {
+  if (std::string bad = PrescanJson(text); !bad.empty()) {
+    diags->push_back({Severity::kError, "S001", file, {}, bad});
+    return std::nullopt;
+  }
   json j;
   try {
     j = json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {
     diags->push_back({Severity::kError,
                       "S001",
                       file,
@@ -296,6 +303,12 @@ std::optional<Scene> ParseScene(const std::string& text, const std::string& file
     r.Vector<3>(c, "camera", "target", &s.camera.target.x);
     r.Vector<3>(c, "camera", "up", &s.camera.up.x);
     r.Number(c, "camera", "fov", &s.camera.fov_degrees, 1, 170);
+    // A view needs a direction and an up that is not along it (else nothing is on screen).
+    const glm::vec3 view = s.camera.target - s.camera.eye;
+    if (glm::length(view) < 1e-6f)
+      r.Error("S005", "camera.target", "expected a point other than camera.eye, found the same");
+    else if (glm::length(glm::cross(glm::normalize(view), s.camera.up)) < 1e-6f)
+      r.Error("S005", "camera.up", "expected a direction not parallel to the view, found one");
   }
   if (j.contains("lights")) {
     if (!j["lights"].is_array()) {
@@ -313,12 +326,16 @@ std::optional<Scene> ParseScene(const std::string& text, const std::string& file
         if (has_dir == has_pos)
           r.Error("S006", path, "expected exactly one of \"direction\" or \"position\"");
         light.directional = has_dir;
+        if (has_dir && glm::length(light.vector) < 1e-6f)
+          r.Error("S005", path + ".direction", "expected a non-zero vector, found [0,0,0]");
         r.Vector<3>(l, path, "ambient", &light.ambient.x, 0, 1);
         r.Vector<3>(l, path, "diffuse", &light.diffuse.x, 0, 1);
         r.Vector<3>(l, path, "specular", &light.specular.x, 0, 1);
         if (l.contains("spot") && r.Keys(l["spot"], path + ".spot", {"axis", "inner", "outer"})) {
           glm::vec3 axis{0, -1, 0};
           r.Vector<3>(l["spot"], path + ".spot", "axis", &axis.x);
+          if (glm::length(axis) < 1e-6f)
+            r.Error("S005", path + ".spot.axis", "expected a non-zero vector, found [0,0,0]");
           light.spot_axis = axis;
           r.Number(l["spot"], path + ".spot", "inner", &light.spot_inner_degrees, 0, 89);
           r.Number(l["spot"], path + ".spot", "outer", &light.spot_outer_degrees, 0.1, 89.9);
