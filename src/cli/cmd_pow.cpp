@@ -4,6 +4,7 @@
 // Exit 0 ok, 2 bad input (one line on stderr); every output file is written atomically.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -64,8 +65,10 @@ std::optional<std::vector<double>> ParseNumberList(const std::string& text, std:
       double step = parts.size() == 3 ? parts[2] : 1;
       if (parts.size() > 3 || !(step > 0) || !(parts[1] >= parts[0]) ||
           (parts[1] - parts[0]) / step > 100000) {
-        *why =
-            fmt::format("expected a range LO:HI[:STEP] with LO <= HI, STEP > 0, found '{}'", item);
+        *why = fmt::format(
+            "expected a range LO:HI[:STEP] with LO <= HI, STEP > 0 and at most 100000 steps, "
+            "found '{}'",
+            item);
         return std::nullopt;
       }
       for (double v = parts[0]; v <= parts[1] + 1e-9 * step; v += step) out.push_back(v);
@@ -194,7 +197,9 @@ void RegisterTable(CLI::App* pow, CliState& state) {
       }
       std::vector<double> pp_ns;
       for (double n : *n_list) {
-        if (n < m) continue;  // m bounds the smallest usable n
+        // In a list, m bounds the smallest usable n (the default lists pair n = 8 with m = 16);
+        // a value no m of the list can use is rejected below, as `pow fit` rejects it.
+        if (n < m && n >= *std::min_element(m_list->begin(), m_list->end())) continue;
         FitOutcome f = Fit(n, m);
         if (!f.fit) {
           state.exit_code = DiagError(f.diagnostics, "fit failed");
