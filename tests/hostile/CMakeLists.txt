@@ -6,7 +6,10 @@ if(NOT TARGET ps1x)
   return()
 endif()
 set(_hostile_cases
-  png_write_full_disk output_fifo output_symlink output_char_device output_directory_and_loop image_dimensions unbounded_inputs dump_all_or_nothing dump_race signal_cleanup keep_mode plot_no_shell plot_extension json_depth scene_degenerate golden_corrupt_index stdout_errors pow_n_limits messages one_line_errors)
+  png_write_full_disk plot_no_shell plot_extension output_fifo output_symlink output_char_device
+  output_directory_and_loop json_depth image_dimensions unbounded_inputs dump_all_or_nothing
+  dump_race signal_cleanup stdout_errors keep_mode pow_n_limits scene_degenerate messages
+  golden_corrupt_index one_line_errors)
 foreach(_case ${_hostile_cases})
   add_test(NAME hostile.${_case}
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hostile.sh $<TARGET_FILE:ps1x> ${PROJECT_SOURCE_DIR} ${_case})
