@@ -83,8 +83,13 @@ std::string PrescanJson(std::string_view text, int max_depth) {
 }
 
 std::string Excerpt(std::string_view dumped, size_t max_chars) {
-  if (dumped.size() <= max_chars) return std::string(dumped);
-  return std::string(dumped.substr(0, max_chars > 3 ? max_chars - 3 : 0)) + "...";
+  // One line of printable text: control bytes (a key may hold a line break) become '?'.
+  std::string out(dumped.substr(0, dumped.size() <= max_chars ? dumped.size()
+                                   : max_chars > 3            ? max_chars - 3
+                                                              : 0));
+  for (char& c : out)
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7F) c = '?';
+  return dumped.size() <= max_chars ? out : out + "...";
 }
 
 }  // namespace ps1x

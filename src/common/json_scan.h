@@ -17,7 +17,8 @@ constexpr int kMaxJsonDepth = 64;
 // Syntax errors are left to the parser (its messages name the byte).
 std::string PrescanJson(std::string_view text, int max_depth = kMaxJsonDepth);
 
-// A JSON value's text for a message: at most `max_chars` characters ("[1,2,3,...").
+// A JSON value's text for a message: one line, at most `max_chars` characters ("[1,2,3,...");
+// control characters are shown as '?'.
 std::string Excerpt(std::string_view dumped, size_t max_chars = 60);
 
 }  // namespace ps1x

@@ -149,7 +149,7 @@ std::optional<Profile> LoadProfileFile(const std::string& path, Diagnostics* dia
                       "assumptions, versions, grid_denominator, range_min, "
                       "range_max, rounding, texture_bits, color_bits, "
                       "clamp_constants, unsigned_mapping_clamps",
-                      it.key()));
+                      Excerpt(it.key(), 60)));
   Profile p;
   auto get_string = [&](const char* key, std::string* out, bool required) {
     if (!j.contains(key)) {

@@ -22,11 +22,12 @@ class Reader {
   Reader(std::string file, Diagnostics* diags) : m_file(std::move(file)), m_diags(diags) {}
 
   void Error(const std::string& code, const std::string& path, const std::string& what) {
-    m_diags->push_back({Severity::kError,
-                        code,
-                        m_file,
-                        {},
-                        fmt::format("{}: {}", path.empty() ? "(top level)" : path, what)});
+    m_diags->push_back(
+        {Severity::kError,
+         code,
+         m_file,
+         {},
+         Excerpt(fmt::format("{}: {}", path.empty() ? "(top level)" : path, what), 1000)});
   }
 
   // Reports keys of `j` outside `allowed`. False if `j` is not an object.

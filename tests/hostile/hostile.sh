@@ -145,6 +145,14 @@ case_json_depth() {
   absent x.png
   run 2 small --profile deep.json
   one_line "nested more than 64 levels deep"
+  # A key holding a line break (found by the scene fuzz target) cannot break a message in two:
+  # every line of the report is a diagnostic of the file.
+  printf '{"size": [8, 8], "a\\nb": 1, "objects": []}' >key.json
+  run 2 "$PS1X" render key.json -o x.png
+  grep -qv '^key.json: error\[' err.txt && { failed "a message spans lines:"; cat err.txt; }
+  printf '[{"a\n": [[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[' >key2.json
+  run 2 "$PS1X" render key2.json -o x.png
+  one_line "nested more than 64 levels deep"
   mkdir -p golden/deep && cp deep.json golden/deep/case.json
   run 2 "$PS1X" golden check deep --root golden --engine reference
   grep -q "case.json: .*nested more than 64 levels deep" out.txt || { failed "golden:"; cat out.txt; }
