@@ -68,8 +68,10 @@ std::optional<std::vector<double>> ParseNumberList(const std::string& text, std:
       double step = parts.size() == 3 ? parts[2] : 1;
       if (parts.size() > 3 || !(step > 0) || !(parts[1] >= parts[0]) ||
           (parts[1] - parts[0]) / step > 100000) {
-        *why =
-            fmt::format("expected a range LO:HI[:STEP] with LO <= HI, STEP > 0, found '{}'", item);
+        *why = fmt::format(
+            "expected a range LO:HI[:STEP] with LO <= HI, STEP > 0 and at most 100000 steps, "
+            "found '{}'",
+            item);
         return std::nullopt;
       }
       for (double v = parts[0]; v <= parts[1] + 1e-9 * step; v += step) out.push_back(v);

@@ -19,6 +19,7 @@
 #include "engine/engine.h"
 #include "image/compare.h"
 #include "image/image_io.h"
+#include "profile/profile.h"
 #include "scene/render.h"
 #include "scene/scene.h"
 
@@ -84,6 +85,7 @@ struct ProgressLine {
 struct Setup {
   Engine engine = Engine::kMultipass;
   Backend backend = Backend::kOsMesa;
+  std::string dump_root;  // where the dumps are written (the claimed --dump folder)
 };
 
 // Flags checked against the loaded scene (which --size overrides); "" or the usage error.
@@ -108,8 +110,13 @@ std::string CheckFlags(const RenderFlags& f, scene::Scene* scene, Setup* setup) 
     if (ext != ".png" && ext != ".exr" && ext != ".tif" && ext != ".tiff")
       return fmt::format("-o: expected a .png, .tif or .exr file, found '{}'", f.output);
   }
-  if (!f.dump.empty() && fs::exists(f.dump) && !f.force)
-    return fmt::format("--dump: '{}' already exists (use --force to write into it)", f.dump);
+  if (!f.profile.empty()) {  // a flag value: its own error, not the scene's
+    Diagnostics pd;
+    if (!ResolveProfile(f.profile, &pd))
+      return "--profile: " + (pd.empty()           ? "cannot use '" + f.profile + "'"
+                              : pd[0].file.empty() ? pd[0].message
+                                                   : FormatDiagnostic(pd[0]));
+  }
   return "";
 }
 
@@ -166,7 +173,8 @@ std::string WriteObjectDump(const RenderFlags& f, const Setup& setup,
                             const scene::SceneRender& render, size_t j) {
   const auto& job = render.jobs.jobs[j];
   std::string dir =
-      (fs::path(f.dump) / fmt::format("{:02d}_{}", job.object, Sanitize(job.name))).string();
+      (fs::path(setup.dump_root) / fmt::format("{:02d}_{}", job.object, Sanitize(job.name)))
+          .string();
   engine::DumpRequest req;
   req.program = &job.program;
   req.profile = &job.profile;
@@ -184,20 +192,25 @@ std::string WriteObjectDump(const RenderFlags& f, const Setup& setup,
 }
 
 // The final image and, with --compare-exact, the exact image and its error maps; "" or why not.
+// -o and the exact image join `outputs`: they appear together with the dumps or not at all.
 std::string WriteImages(const RenderFlags& f, const scene::SceneRender& render,
-                        const std::vector<glm::vec4>& exact, json* files) {
+                        const std::vector<glm::vec4>& exact, OutputBatch* outputs, json* files) {
   const int w = render.jobs.width, h = render.jobs.height;
   bool exr = fs::path(f.output).extension() == ".exr";
   std::error_code ec;
   if (fs::path(f.output).has_parent_path())
     fs::create_directories(fs::path(f.output).parent_path(), ec);
-  std::string why = WriteImage(f.output, ToImage(render.image, w, h, exr ? 4 : 3),
-                               exr ? PixelType::kFloat : PixelType::kUint8);
+  std::string why = outputs->Add(f.output, [&](const std::string& file) {
+    return WriteImageInto(file, f.output, ToImage(render.image, w, h, exr ? 4 : 3),
+                          exr ? PixelType::kFloat : PixelType::kUint8);
+  });
   if (!why.empty()) return fmt::format("-o: {}", why);
   (*files)["image"] = f.output;
   if (!f.compare_exact) return "";
   std::string exact_path = WithSuffix(f.output, "_exact", ".png");
-  why = WriteImage(exact_path, ToImage(exact, w, h), PixelType::kUint8);
+  why = outputs->Add(exact_path, [&](const std::string& file) {
+    return WriteImageInto(file, exact_path, ToImage(exact, w, h), PixelType::kUint8);
+  });
   std::string reason;
   // Against what the 8-bit target shows: r200's registers reach 8, the target clamps at 1.
   std::vector<glm::vec4> shown = render.image;
@@ -245,7 +258,7 @@ void PrintSummary(const RenderFlags& f, const Setup& setup, const scene::SceneRe
 // Per-object summaries and dumps, then the images; "" or the usage error to report.
 std::string WriteOutputs(const RenderFlags& f, const Setup& setup, const scene::Scene& scene,
                          const scene::SceneRender& render, const ProgressLine& progress,
-                         json* objects, json* files) {
+                         OutputBatch* outputs, json* objects, json* files) {
   std::vector<glm::vec4> exact;
   if (f.compare_exact) exact = scene::ExactPhong(scene, render.jobs);
   const size_t n = render.jobs.jobs.size();
@@ -257,7 +270,7 @@ std::string WriteOutputs(const RenderFlags& f, const Setup& setup, const scene::
       return fmt::format("--dump: {}", why);
   }
   progress.Clear();
-  return f.output.empty() ? "" : WriteImages(f, render, exact, files);
+  return f.output.empty() ? "" : WriteImages(f, render, exact, outputs, files);
 }
 
 int Run(const RenderFlags& f) {
@@ -270,6 +283,11 @@ int Run(const RenderFlags& f) {
   }
   Setup setup;
   if (std::string why = CheckFlags(f, &*scene, &setup); !why.empty()) return UsageError(why);
+  // -o and --dump appear together or not at all; the dump folder is claimed now, atomically.
+  OutputBatch outputs;
+  if (!f.dump.empty())
+    if (std::string why = outputs.AddDirectory(f.dump, f.force, &setup.dump_root); !why.empty())
+      return UsageError("--dump: " + why);
   scene::RenderOptions options;
   options.build.profile = f.profile;
   options.engine = setup.engine;
@@ -287,7 +305,8 @@ int Run(const RenderFlags& f) {
   if (!render) return kExitUsage;
 
   json objects = json::array(), files = json::object();
-  if (std::string why = WriteOutputs(f, setup, *scene, *render, progress, &objects, &files);
+  if (std::string why =
+          WriteOutputs(f, setup, *scene, *render, progress, &outputs, &objects, &files);
       !why.empty())
     return UsageError(why);
   json skipped = json::array();
@@ -307,10 +326,11 @@ int Run(const RenderFlags& f) {
   // Everything up to here: load, build, render, dumps, images (the render.json write excluded).
   summary["total_milliseconds"] = MsSince(start);
   if (!f.dump.empty()) {
-    std::string why =
-        WriteFileAtomic((fs::path(f.dump) / "render.json").string(), summary.dump(2) + "\n");
+    std::string why = WriteFileAtomic((fs::path(setup.dump_root) / "render.json").string(),
+                                      summary.dump(2) + "\n");
     if (!why.empty()) return UsageError(fmt::format("--dump: {}", why));
   }
+  if (std::string why = outputs.Commit(); !why.empty()) return UsageError(why);
   if (f.json)
     fmt::print("{}\n", summary.dump(2));
   else

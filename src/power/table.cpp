@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "power/chain.h"
@@ -94,7 +95,9 @@ std::optional<PowerTable> BuildPowerTable(const TableRequest& r, Diagnostics* di
     }
     const size_t first = t.rows.size();
     for (double n : r.ns) {
-      if (n < m) continue;
+      // In a list, m bounds the smallest usable n (the default lists pair n = 8 with m = 16); a
+      // value no m of the list can use is rejected, as `pow fit` rejects it.
+      if (n < m && n >= *std::min_element(r.ms.begin(), r.ms.end())) continue;
       FitOutcome f = Fit(n, m);
       if (!f.fit) {
         Fail(diags, f.diagnostics);
