@@ -1,4 +1,4 @@
-// Engine internals, measured with Google Benchmark (issue 7): the reference interpreter's cost
+// Engine internals, measured with Google Benchmark: the reference interpreter's cost
 // per pixel, GLSL emission, a warm program-cache lookup, one 512x512 pass, and a whole fused /
 // multipass run through engine::Session. Run: build/bench/ps1x_engine_bench. Cases that cannot
 // run here (no GL context, an engine not in this build) report SkipWithError.
@@ -25,7 +25,7 @@
 namespace ps1x::bench {
 namespace {
 
-// A validated shader of the catalogue (the seed's m = 8 chain, the 1D table, successive
+// A validated shader of the catalogue (the article's m = 8 chain, the 1D table, successive
 // multiplications), with its sweep inputs at a chosen size.
 struct Fixture {
   Method method;
@@ -77,7 +77,7 @@ void BM_ReferencePerPixel(benchmark::State& state) {
 }
 BENCHMARK(BM_ReferencePerPixel)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
 
-// An arithmetic-only shader (the seed's chain on v0.r), so emission needs no texture stages.
+// An arithmetic-only shader (the article's chain on v0.r), so emission needs no texture stages.
 constexpr char kArithmeticShader[] =
     "ps.1.4\n"
     "def c0, 0, 0, 0, 0.1426\n"
@@ -196,7 +196,7 @@ void BM_NativePowPass512(benchmark::State& state) {
 }
 BENCHMARK(BM_NativePowPass512)->UseRealTime()->Unit(benchmark::kMillisecond);
 
-// A whole warm run of the seed's shader through a Session (compile excluded: the first run is
+// A whole warm run of the article's shader through a Session (compile excluded: the first run is
 // made before timing).
 void BM_SessionRun512(benchmark::State& state) {
   const auto engine = static_cast<Engine>(state.range(0));

@@ -1,5 +1,5 @@
-// Issue 4 "Performance": a 512x512 Phong-like shader (fixtures/shaders/generated/
-// phong_n32_m8_nv2x.psh: normal, diffuse and specular maps, N.L and N.H, (N.H)^32 by the seed's
+// README "Engine performance": a 512x512 Phong-like shader (fixtures/shaders/generated/
+// phong_n32_m8_nv2x.psh: normal, diffuse and specular maps, N.L and N.H, (N.H)^32 by the article's
 // m = 8 chain) per frame on OSMesa, against
 //   - the same shader hand-written as one float GLSL pass with native pow (what Wine or DXVK
 //     would run), with the same inputs uploaded and its r0 read back every frame, and
@@ -95,7 +95,7 @@ void BM_Phong512(benchmark::State& state) {
   engine::Session session(Backend::kOsMesa);
   engine::RunRequest req{&p.program, &p.plan, p.profile, &p.inputs, {}};
   req.options.keep_stage_images = false;
-  req.statistics = false;  // a plain render: r0 alone (design.md decision 10)
+  req.statistics = false;  // a plain render: r0 alone (docs/design.md decision 10)
   std::string why;
   auto cold = session.Run(engine, req, &why);  // compiles every program
   if (!cold) {

@@ -1,4 +1,4 @@
-// Register fetch (design.md decision 2). Register textures are RGBA32F with nearest filtering,
+// Register fetch (docs/design.md decision 2). Register textures are RGBA32F with nearest filtering,
 // the same size as the target: the fragment at pixel (x, y) reads texel (x, y) at its centre,
 // ((x + 0.5) / W, (y + 0.5) / H), and gets the stored float bit for bit.
 uniform vec2 ps_target_size;  // set by the pass runner

@@ -1,9 +1,9 @@
 // The `float` profile (docs/arithmetic.md "Float profile", grid_denominator 0): the same order
-// of operations on real values in 32-bit float: modifiers as written in ps1x-reference.md 6.3
+// of operations on real values in 32-bit float: modifiers as written in docs/hardware.md 6.3
 // (no NV clamps), the operation (4), the shift, _sat (6.2); no rounding and no range clamp.
 // The write mask is ps_write_mask(vec4, vec4, bvec4) of result.glsl.
 //
-// Caution (design.md pitfall 3): a compiler may contract a * b + c into a fused multiply-add
+// Caution (docs/design.md pitfall 3): a compiler may contract a * b + c into a fused multiply-add
 // or reorder sums, so this profile is bit-identical between engines only where the compiled
 // code agrees; the quantized profiles are immune.
 

@@ -1,4 +1,4 @@
-// Exact integer tools for the quantized helpers (docs/arithmetic.md, design.md decision 2).
+// Exact integer tools for the quantized helpers (docs/arithmetic.md, docs/design.md decision 2).
 //
 // A register count is an integer held in a float texel; inside a shader it is an `int`.
 // GLSL 1.20 only promises 16-bit ints, but every GL stack ps1x runs on (Mesa with native

@@ -1,7 +1,7 @@
 // docs/arithmetic.md step 4: the operation, exact, on modified half-steps h (modifiers.glsl),
 // giving a numerator over Q = 4D^2 as a ps_wide (int.glsl). Operations whose natural
 // denominator is 2D (mov, add, sub, cnd, cmp) are lifted onto 4D^2 by ps_wide_from_half.
-// ps1x-reference.md 4 (the table of operations).
+// docs/hardware.md 4 (the table of operations).
 
 ps_wide ps_op_mov(ivec4 h0) {
   return ps_wide_from_half(h0);

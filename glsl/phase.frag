@@ -1,4 +1,4 @@
-// ps.1.4 `phase` (ps1x-reference.md 2.5, docs/arithmetic.md "Values the spec leaves undefined"):
+// ps.1.4 `phase` (docs/hardware.md 2.5, docs/arithmetic.md "Values the spec leaves undefined"):
 // the multipass engine copies each r# it holds with the alpha set to 0. Appended to a prelude.
 uniform sampler2D ps_src;
 

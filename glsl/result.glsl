@@ -1,5 +1,5 @@
 // docs/arithmetic.md steps 7-8: _sat, then the range clamp, with their counters.
-// ps1x-reference.md 6.2 (_sat after the shift) and 7 (register range).
+// docs/hardware.md 6.2 (_sat after the shift) and 7 (register range).
 
 // Step 7: _sat clamps the count to [0, D]. `saturated` is 1 where the clamp changed the value.
 ivec4 ps_saturate(ivec4 k, bool sat, out ivec4 saturated) {

@@ -1,5 +1,5 @@
 // docs/arithmetic.md steps 5-6: the instruction's shift, then one rounding to the grid.
-// ps1x-reference.md 6.2 (shift before _sat) and 7 ("multiply should round to nearest").
+// docs/hardware.md 6.2 (shift before _sat) and 7 ("multiply should round to nearest").
 //
 // The operation gave the real value N / Q with Q = 4D^2 = W^2 (ops.glsl); the count on the grid
 // is D N / Q = N / (2W). With the shift,

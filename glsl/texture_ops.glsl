@@ -1,5 +1,5 @@
 // Texture-addressing values (docs/arithmetic.md "Inputs": addressing maths runs in 32-bit float
-// on real values and is quantized only when stored; ps1x-reference.md 7.1). The statements of
+// on real values and is quantized only when stored; docs/hardware.md 7.1). The statements of
 // each texture instruction are written by src/codegen/texture_emitter.cpp in the order of
 // src/reference/interpreter.cpp RunTexture; these are the conversions they share.
 

@@ -1,5 +1,6 @@
-// The ps.1.x instruction set as one table (style.md rule 3): one row per opcode, in the order of
-// ps1x-reference.md sections 4 and 5. Versions are written as 10*major+minor digits: 11 = ps.1.1.
+// The ps.1.x instruction set as one table (CONTRIBUTING.md style rule 3): one row per opcode, in
+// the order of docs/hardware.md sections 4 and 5. Versions are written as 10*major+minor digits: 11
+// = ps.1.1.
 #pragma once
 
 #include <optional>

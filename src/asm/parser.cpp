@@ -28,7 +28,7 @@ constexpr int kMaxErrors = 50;
 constexpr size_t kMaxQuoted = 40;
 
 // ---------------------------------------------------------------------------------------------
-// Tables (style.md rule 3)
+// Tables (CONTRIBUTING.md style rule 3)
 
 struct ShiftRow {
   std::string_view name;

@@ -1,4 +1,4 @@
-// Text -> Program. Accepts D3D8 ps.1.1-1.4 assembly as people wrote it (issue 2): `ps.1.1` or
+// Text -> Program. Accepts D3D8 ps.1.1-1.4 assembly as people wrote it: `ps.1.1` or
 // `ps_1_1`, any case, `;` and `//` comments, co-issue `+`, rgba or xyzw masks and selectors.
 // Syntax only: version-specific legality is the validator's job.
 #pragma once

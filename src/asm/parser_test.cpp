@@ -1,6 +1,6 @@
-// Parser tests: one block per syntax feature (issue 2 list), then one test per P-code asserting
-// the code, line:col and a message substring. Expected values are written from the syntax in
-// ps1x-reference.md sections 4-6 and columns counted by hand on the input shown.
+// Parser tests: one block per syntax feature (the list in asm/parser.h), then one test per P-code
+// asserting the code, line:col and a message substring. Expected values are written from the syntax
+// in docs/hardware.md sections 4-6 and columns counted by hand on the input shown.
 #include "asm/parser.h"
 
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// Printer tests: the canonical spellings (issue 2), exact float round trip, and the round trip
+// Printer tests: the canonical spellings, exact float round trip, and the round trip
 // Parse -> Print -> Parse over every fixture in fixtures/shaders.
 #include "asm/printer.h"
 
@@ -80,7 +80,7 @@ TEST(Printer, CanonicalForm_OfMixedSpellings) {
 }
 
 TEST(Printer, DefFloats_ReadBackBitExact) {
-  // The seed's constant, values that need 9 significant digits, and tiny/huge magnitudes.
+  // The article's constant, values that need 9 significant digits, and tiny/huge magnitudes.
   const float values[] = {0.074325f, 1.0f / 3.0f, 0.1f,        -0.0f,      1e-30f,
                           3.4e38f,   -1.0f / 255, 16777217.0f, 0.99999994f};
   for (float v : values) {
@@ -142,7 +142,7 @@ std::string ReadAll(const std::filesystem::path& p) {
 
 TEST(Printer, RoundTrip_EveryFixtureShader) {
   const auto files = FixtureShaders();
-  ASSERT_GE(files.size(), 20u);  // the fixture set of issue 2
+  ASSERT_GE(files.size(), 20u);  // every fixture shader
   for (const auto& path : files) {
     SCOPED_TRACE(path.string());
     const std::string text = ReadAll(path);
@@ -159,7 +159,7 @@ TEST(Printer, RoundTrip_EveryFixtureShader) {
 }
 
 // Hand counts of the fixtures' header lines ("; slots: arith A, tex T") must agree with the
-// instruction lines they describe, counted here by the ps.1.x rules of ps1x-reference.md
+// instruction lines they describe, counted here by the ps.1.x rules of docs/hardware.md
 // section 3 (co-issued second halves are free, cmp/dp4 cost 2 in 1.2/1.3, texbeml tex+arith).
 // This checks the fixtures, which the validator's tests then use as expectations.
 TEST(Printer, FixtureHeaders_SlotCountsMatchTheInstructions) {

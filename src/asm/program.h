@@ -102,7 +102,7 @@ struct Program {
 };
 
 // The index of ps.1.4's `phase` marker in `instructions`, or instructions.size() when there is
-// none (ps1x-reference.md 2.5).
+// none (docs/hardware.md 2.5).
 size_t PhaseBoundary(const Program& p);
 
 // Whether the instruction writes its destination register (what a stage image shows): the

@@ -1,4 +1,4 @@
-// Edge inputs never crash the parser and always give a diagnostic or a program (issue 2: empty,
+// Edge inputs never crash the parser and always give a diagnostic or a program (empty,
 // binary, huge, not UTF-8). A fixed-seed mutation loop stands in for the fuzzer here; the real
 // libFuzzer target lives with the validator.
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-# The speed-versus-error benchmark (issue 7): method generators, error and banding measures,
+# The speed-versus-error benchmark: method generators, error and banding measures,
 # timing over the engines, and the JSON/CSV/table/chart reports behind `ps1x bench`.
 set(_bench_deps ps1x_engine ps1x_power ps1x_validate ps1x_reference ps1x_asm ps1x_profile
   ps1x_common fmt::fmt nlohmann_json::nlohmann_json glm::glm)

@@ -1,4 +1,4 @@
-// The benchmark run (issue 7): every method of the catalogue, its error over the sweep and its
+// The benchmark run: every method of the catalogue, its error over the sweep and its
 // time per megapixel on each engine, plus the exact native pass measured in the same process so
 // that ratios compare numbers taken under the same load.
 #pragma once

@@ -1,6 +1,6 @@
-// The measures of the benchmark (issue 7 "Measures"): error against x^n evaluated in double,
-// the banding an 8-bit render target shows, medians of repeated timings and the Pareto front of
-// the time-against-error chart. Pure functions of values, so tests can check them by hand.
+// The measures of the benchmark (README "Speed against error"): error against x^n evaluated in
+// double, the banding an 8-bit render target shows, medians of repeated timings and the Pareto
+// front of the time-against-error chart. Pure functions of values, so tests can check them by hand.
 #pragma once
 
 #include <cstddef>

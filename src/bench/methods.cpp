@@ -28,7 +28,7 @@ struct FamilyRow {
 };
 constexpr FamilyRow kFamilies[] = {
     {Family::kExact, "exact"},            // native float pow
-    {Family::kApprox, "approx"},          // the seed's technique
+    {Family::kApprox, "approx"},          // the article's technique
     {Family::kLut1d, "lut1d"},            // 1D table, dependent read
     {Family::kLut2d, "lut2d"},            // 2D table (x, n), dependent read
     {Family::kSuccessive, "successive"},  // squarings and products
@@ -103,7 +103,7 @@ std::string FirstError(const Diagnostics& d, const std::string& fallback) {
 // Runs a validated lookup shader on the reference with an identity table (texel (i, j) holds
 // (i, j, 0, 255)) bound at `stage`, so the table can be filled where each input actually lands:
 // the dependent read addresses the table with the register value of the 8-bit input, which
-// under a 1/4096 grid is not exactly k/255 (ps1x-reference.md 5.2, reference/sampling.h).
+// under a 1/4096 grid is not exactly k/255 (docs/hardware.md 5.2, reference/sampling.h).
 // Returns, per sweep pixel, the (column, row) of the table texel it read; empty on failure.
 std::vector<std::pair<int, int>> LandingTexels(const Method& m, int stage, int table_w,
                                                int table_h) {
@@ -166,7 +166,7 @@ void AddApprox(const CatalogOptions& o, const std::string& profile_name, int m, 
     return;
   }
   if (per_pixel) {
-    // Each m over its own range [m, MaxN] (m bounds the smallest usable n, technique.md 2).
+    // Each m over its own range [m, MaxN] (m bounds the smallest usable n, docs/technique.md 2).
     double lo = m, hi = std::floor(maxn->max_n);
     double step = std::max(1.0, std::ceil((hi - lo) / std::max(1, o.per_pixel_rows - 1)));
     so.n_min = lo;
@@ -262,7 +262,7 @@ bool Collides(const std::vector<std::pair<int, int>>& landing) {
   return std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end();
 }
 
-// The table shaders. ps.1.4: `texld r1, r0` reads table[x] in phase 2 (ps1x-reference.md 5.2);
+// The table shaders. ps.1.4: `texld r1, r0` reads table[x] in phase 2 (docs/hardware.md 5.2);
 // ps.1.1: `texreg2ar t1, t0` reads the table at (t0.a, t0.r) (5.1), both x here. `remap` adds a
 // phase-1 mad x * 255/256 + 0.5/256 that moves each level to its texel centre, where the grid
 // error cannot push it across a texel edge (one more slot, only used when the plain read

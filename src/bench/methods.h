@@ -1,5 +1,5 @@
-// The methods the benchmark compares (issue 7 "Methods"), each realised for one profile: a
-// generated ps.1.x shader with the textures it samples, or a float GLSL pass (the native `pow`
+// The methods the benchmark compares (README "Speed against error"), each realised for one profile:
+// a generated ps.1.x shader with the textures it samples, or a float GLSL pass (the native `pow`
 // floor, and Schlick's rational form, which needs a divide ps.1.x does not have).
 //
 // Every sweep is x = k/255 for the 256 8-bit levels k, read from stage 0 (a 256x1 grey ramp:
@@ -17,7 +17,7 @@ namespace ps1x::bench {
 
 enum class Family {
   kExact,       // float GLSL pass, pow(x, n): what Wine/DXVK run (the error floor)
-  kApprox,      // the seed's max(A x + B, 0)^m (docs/technique.md 2-4)
+  kApprox,      // the article's max(A x + B, 0)^m (docs/technique.md 2-4)
   kLut1d,       // 8-bit table of x^n, dependent read (ps.1.4 texld r1, r0; ps.1.1 texreg2ar)
   kLut2d,       // 8-bit table of x^n over (x, n) for a per-pixel n (ps.1.4)
   kSuccessive,  // squarings plus products (bench/successive.h)
@@ -82,8 +82,8 @@ ShaderInputs MakeInputs(const Method& method, int width, int height);
 // The sweep frame: 256 x ns.size(); pixel (k, row) is x = k/255 with exponent ns[row].
 constexpr int kSweepLevels = 256;
 
-// The rendered sphere of the error "over a rendered sphere" (issue 7 "Measures"): a unit sphere
-// filling a side x side frame (radius side/2), seen from V = (0, 0, 1) and lit by the
+// The rendered sphere of the error "over a rendered sphere" (README "Speed against error"): a unit
+// sphere filling a side x side frame (radius side/2), seen from V = (0, 0, 1) and lit by the
 // directional light L = normalize(-0.4, 0.5, 1) (up and to the left, so the highlight sits off
 // centre and the terminator crosses the disc). A covered pixel's x is max(N.H, 0), H =
 // normalize(L + V), as the 8-bit level an interpolated colour or a normal map would give

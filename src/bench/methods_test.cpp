@@ -126,7 +126,7 @@ TEST(Catalog, PerPixel_OneCodePerRow_RangeFromMToMaxN) {
   ASSERT_TRUE(m && m->fits) << (m ? m->reason : "");
   EXPECT_EQ(m->n_codes.size(), m->ns.size());
   EXPECT_EQ(m->ns.front(), 8);
-  EXPECT_EQ(m->ns.back(), 116);  // floor(MaxN = 116.34), technique.md 3
+  EXPECT_EQ(m->ns.back(), 116);  // floor(MaxN = 116.34), docs/technique.md 3
   EXPECT_EQ(m->texture_stages, 2);
 }
 

@@ -1,4 +1,4 @@
-// A hand-written float GLSL pass (issue 4 "Performance", issue 7 "exact"): what a modern
+// A hand-written float GLSL pass (the `exact` method; README "Engine performance"): what a modern
 // translator such as Wine or DXVK runs for the same shader, one pass with native float
 // arithmetic. Used for the exact `pow(x, n)` floor and for Schlick's rational form, which needs
 // a divide that ps.1.x does not have.

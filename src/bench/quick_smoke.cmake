@@ -1,4 +1,4 @@
-# CTest bench.quick_smoke (issue 7): `ps1x bench --quick --json` runs and its JSON has the
+# CTest bench.quick_smoke: `ps1x bench --quick --json` runs and its JSON has the
 # documented structure. Timings are not checked (no timing asserts anywhere).
 # Usage: cmake -DPS1X=path/to/ps1x -P quick_smoke.cmake
 cmake_minimum_required(VERSION 3.22)

@@ -1,5 +1,5 @@
-// What `ps1x bench` writes (issue 7 "Outputs"): JSON and CSV rows, the terminal table, and the
-// gnuplot chart of time against max error with the Pareto front.
+// What `ps1x bench` writes (README "Speed against error"): JSON and CSV rows, the terminal table,
+// and the gnuplot chart of time against max error with the Pareto front.
 #pragma once
 
 #include <nlohmann/json.hpp>

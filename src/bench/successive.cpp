@@ -35,7 +35,7 @@ std::optional<SuccessiveShader> GenerateSuccessive(int n, int version) {
   SuccessiveShader s;
   s.version = version;
   const bool v14 = version == 14;
-  // Temporaries in order of preference; ps.1.1 has r0 and r1 (ps1x-reference.md 1).
+  // Temporaries in order of preference; ps.1.1 has r0 and r1 (docs/hardware.md 1).
   const std::vector<std::string> temps =
       v14 ? std::vector<std::string>{"r1", "r0", "r2"} : std::vector<std::string>{"r1", "r0"};
   std::vector<std::string> lines;

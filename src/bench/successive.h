@@ -24,7 +24,7 @@ struct SuccessiveShader {
   std::string text;  // ps.1.x assembly, r0 = x^n (x = stage 0 red, every channel)
   int version = 11;
   int arithmetic_slots = 0;  // instructions the chain needs (may exceed 8: then it cannot run)
-  bool fits = true;          // arithmetic_slots <= 8 (ps1x-reference.md 1)
+  bool fits = true;          // arithmetic_slots <= 8 (docs/hardware.md 1)
   std::vector<std::string> steps;  // "x^2 = x^1 x^1", ... in emission order, for tests
 };
 

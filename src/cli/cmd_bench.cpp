@@ -1,7 +1,7 @@
 // `ps1x bench`: speed against error for every way of computing x^n on ps.1.x hardware
-// (issue 7): a table (with a progress line on a terminal), JSON or CSV rows, and a gnuplot chart
-// of time against max error with the Pareto front. Exit 0 ok, 2 bad input or an output that
-// could not be written. Timings are reported, never checked.
+// (README "Speed against error"): a table (with a progress line on a terminal), JSON or CSV rows,
+// and a gnuplot chart of time against max error with the Pareto front. Exit 0 ok, 2 bad input or an
+// output that could not be written. Timings are reported, never checked.
 #include <fmt/format.h>
 #include <unistd.h>
 
@@ -93,10 +93,10 @@ std::string ToOptions(const BenchFlags& f, bench::BenchOptions* o) {
 }  // namespace
 
 void RegisterBenchCommand(CLI::App& app, CliState& state) {
-  auto* cmd =
-      app.add_subcommand("bench",
-                         "Speed against error of every x^n method (seed approximation, tables, "
-                         "successive multiplications, Schlick, native pow) per engine and profile");
+  auto* cmd = app.add_subcommand(
+      "bench",
+      "Speed against error of every x^n method (the article's approximation, tables, "
+      "successive multiplications, Schlick, native pow) per engine and profile");
   auto f = std::make_shared<BenchFlags>();
   cmd->add_flag("--quick", f->quick, "Few methods, repeats and a small frame (CI smoke test)");
   cmd->add_flag("--json", f->json, "Print the rows as JSON instead of the table");

@@ -158,7 +158,7 @@ struct CheckOptions {
 
 int RunCheck(const CheckOptions& o) {
   std::string text, why;
-  // The size cap is the parser's (issue 2: huge inputs get a clear error, never a crash).
+  // The size cap is the parser's (huge inputs get a clear error, never a crash).
   if (!ReadFileLimited(o.shader, kMaxShaderBytes, &text, &why)) return UsageError(why);
   std::optional<Profile> profile;
   if (!o.profile.empty()) {

@@ -1,4 +1,4 @@
-// `ps1x golden check|update [CASE...]` (issue 8): golden-image tests of fixtures/golden/<case>/
+// `ps1x golden check|update [CASE...]`: golden-image tests of fixtures/golden/<case>/
 // (layout in golden/case.h, README "Golden tests").
 //   check: render each case, compare strictly, print pass / warn / FAIL per case; on a failure
 //     name the first divergent stage, and with --report DIR write the actual, difference and

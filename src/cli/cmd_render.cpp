@@ -1,6 +1,6 @@
 // `ps1x render SCENE.json`: the scene's objects through one engine, composed into one image,
 // with per-object dumps and, with --compare-exact, the error against exact pow and a banding
-// measure (issue 6).
+// measure.
 #include <fmt/format.h>
 #include <unistd.h>
 

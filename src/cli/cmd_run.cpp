@@ -276,7 +276,7 @@ std::string TraceText(const PixelTrace& t, const Program& program, const Profile
         out += Row(src.text, src.raw, d);
         out += Row("  after modifiers", src.modified, d);
       }
-      // Texture addressing runs in float on reals (ps1x-reference.md 7.1): printed as is.
+      // Texture addressing runs in float on reals (docs/hardware.md 7.1): printed as is.
       for (const TraceValue& a : ins.address) out += Row(a.name + " (float)", a.value, 0);
       if (ins.killed) out += "    texkill: pixel discarded\n";
       out += Row("exact result", ins.exact, d);

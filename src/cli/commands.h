@@ -1,5 +1,5 @@
 // Shared plumbing of the ps1x subcommands. Library code returns diagnostics; only this layer
-// prints them and chooses the exit code (design.md decision 6).
+// prints them and chooses the exit code (docs/design.md decision 6).
 #pragma once
 
 #include <CLI/CLI.hpp>

@@ -75,12 +75,12 @@ bool EmitFused(const Program& program, const Plan& plan, const Profile& profile,
     w.Line("ivec4 clip_count = ivec4(0);");
   }
   // Depth is reported with statistics only, but a program whose depth is its only use of an
-  // input must still read it: the engine binds every input of io (design.md decision 4).
+  // input must still read it: the engine binds every input of io (docs/design.md decision 4).
   if (kills || depth) fs.state_output = fs.outputs++;
   const size_t boundary = PhaseBoundary(program);
   bool alpha_lost = false;
   auto lose_alpha = [&]() {
-    // ps1x-reference.md 2.5: every r#.a is 0 after `phase` (docs/arithmetic.md).
+    // docs/hardware.md 2.5: every r#.a is 0 after `phase` (docs/arithmetic.md).
     w.Comment("phase: the alpha of every r# is lost");
     for (const Register& r : temps)
       if (r.file == RegFile::kTemp)
@@ -94,7 +94,7 @@ bool EmitFused(const Program& program, const Plan& plan, const Profile& profile,
       lose_alpha();
     w.Comment(fmt::format("stage {}", stage.index));
     w.Open("");
-    // Both halves of a pair read the registers before either writes (ps1x-reference.md 6.6):
+    // Both halves of a pair read the registers before either writes (docs/hardware.md 6.6):
     // the halves write `<reg>_out`, copied back after the stage.
     std::vector<Register> written;
     for (int i : stage.instructions) {
@@ -115,7 +115,7 @@ bool EmitFused(const Program& program, const Plan& plan, const Profile& profile,
       w.Line("{} = {}({}_out);", RegisterName(r), type, RegisterName(r));
       // Under `float` a register is rounded to float at every stage, as multipass stores it:
       // the product with a uniform 1.0 (exact, -0.0 kept) keeps the compiler from contracting
-      // or reassociating arithmetic across stages (design.md pitfall 3).
+      // or reassociating arithmetic across stages (docs/design.md pitfall 3).
       if (!quantized) w.Line("{} = {} * {};", RegisterName(r), RegisterName(r), kFusedOneUniform);
     }
     // flags is 1 saturated + 2 clipped per written channel (a pair's halves write disjoint

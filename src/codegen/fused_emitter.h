@@ -1,4 +1,4 @@
-// The fused engine's program (issue 4): the whole shader as one GLSL program, each stage the
+// The fused engine's program: the whole shader as one GLSL program, each stage the
 // same statements as the per-stage programs (codegen/instruction_emitter.h,
 // codegen/texture_emitter.h) on registers held in locals, so fused and multipass give
 // bit-identical results.
@@ -27,7 +27,7 @@ struct FusedShader {
   // kFusedR0 and the *_output below. io.state_output (a state texture read) stays -1: the
   // state starts at 0 in the program.
   StageInterface io;
-  // Further gl_FragData, -1 when not written (design.md decision 10): per channel, how many
+  // Further gl_FragData, -1 when not written (docs/design.md decision 10): per channel, how many
   // stages saturated it here + 256 x how many clipped it (statistics only; a program has fewer
   // than 256 stages), and (killed, depth, has depth, 0) (when a live stage kills or writes
   // depth).

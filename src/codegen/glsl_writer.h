@@ -1,5 +1,5 @@
 // A small string builder for generated GLSL (the Dolphin ShaderGen habit): indented lines,
-// comments that carry the asm line a statement came from (style.md rule 6).
+// comments that carry the asm line a statement came from (CONTRIBUTING.md style rule 6).
 #pragma once
 
 #include <fmt/format.h>

@@ -20,7 +20,7 @@ using Bounds = std::array<int64_t, 3>;
 using BoundFn = int64_t (*)(const Bounds& b, int64_t w);
 
 // Opcode -> helper suffix (glsl/ops.glsl ps_op_* and ps_nop_*, glsl/float.glsl ps_fop_*) and
-// the bound on |N|, one row per arithmetic opcode of ps1x-reference.md 4, each bound read off
+// the bound on |N|, one row per arithmetic opcode of docs/hardware.md 4, each bound read off
 // the helper's formula.
 struct OpRow {
   Opcode op;
@@ -66,7 +66,7 @@ int64_t SourceBound(uint8_t mods, const Profile& p) {
   return b;  // negation keeps the magnitude
 }
 
-// Replicate selector -> swizzle (ps1x-reference.md 6.4).
+// Replicate selector -> swizzle (docs/hardware.md 6.4).
 const char* Swizzle(Selector s) {
   switch (s) {
     case Selector::kNone: return "";
@@ -140,7 +140,7 @@ void EmitArithmeticInstruction(GlslWriter* w, const Instruction& ins, int versio
   const bool cnd_src1 = validate::CndReturnsSrc1(ins, version);
   for (size_t i = cnd_src1 ? 1 : 0; i < n; ++i) {
     const Source& src = ins.srcs[i];
-    // ps.1.1-1.3 cnd tests r0.a for every component (ps1x-reference.md 4): replicate it.
+    // ps.1.1-1.3 cnd tests r0.a for every component (docs/hardware.md 4): replicate it.
     const bool cnd_alpha = ins.op == Opcode::kCnd && version < 14 && i == 0;
     const char* swizzle = cnd_alpha ? ".aaaa" : Swizzle(src.selector);
     if (quantized)

@@ -1,5 +1,5 @@
 // One arithmetic instruction as GLSL, shared by the per-stage and fused emitters so that both
-// engines run the same statements (issue 4: bit-identical registers).
+// engines run the same statements (bit-identical registers).
 #pragma once
 
 #include <cstdint>

@@ -1,5 +1,5 @@
-// GLSL names mirror the asm (style.md rule 6): r0, t1, c3, v0 for the registers' values,
-// ps_r0 for the sampler of a register texture, ps_c3 for a constant's uniform.
+// GLSL names mirror the asm (CONTRIBUTING.md style rule 6): r0, t1, c3, v0 for the registers'
+// values, ps_r0 for the sampler of a register texture, ps_c3 for a constant's uniform.
 #pragma once
 
 #include <string>

@@ -89,13 +89,13 @@ bool EmitStage(const Program& program, const Stage& stage, const Profile& profil
 
   const bool quantized = !profile.IsFloat();
   GlslWriter w;
-  // No stage number or file name here: the text is the program cache's key (design.md
+  // No stage number or file name here: the text is the program cache's key (docs/design.md
   // decision 5), and identical stages must share one program.
   w.Comment("ps1x stage");
   DeclareInputs(&w, io);
   w.Blank();
   w.Open("void main()");
-  w.Comment("Every source is read before either half of a pair writes (ps1x-reference.md 6.6).");
+  w.Comment("Every source is read before either half of a pair writes (docs/hardware.md 6.6).");
   ReadInputs(&w, io, profile);
   for (size_t i = 0; i < io.outputs.size(); ++i) {
     const Register& r = io.outputs[i];

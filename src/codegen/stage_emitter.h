@@ -1,4 +1,4 @@
-// The multipass engine's per-stage programs (issue 4): one fragment shader per stage (one
+// The multipass engine's per-stage programs: one fragment shader per stage (one
 // instruction, a co-issued pair, or one texture instruction), written on the glsl/ helpers in
 // docs/arithmetic.md order, reading the register textures it needs and writing the registers
 // it changes.
@@ -36,7 +36,7 @@ struct StageInterface {
   // gl_FragData[i] is outputs[i]'s new value, every channel (unwritten ones copied).
   std::vector<Register> outputs;
   // gl_FragData[flags_output]: per channel, 1 saturated + 2 clipped, for written channels;
-  // -1 when statistics were not asked for (design.md decision 10).
+  // -1 when statistics were not asked for (docs/design.md decision 10).
   int flags_output = -1;
   // texkill / depth stages: the state texture kStateSampler (killed, depth, has depth, 0) is
   // read, and its new value is gl_FragData[state_output]; -1 when the stage does not touch it.

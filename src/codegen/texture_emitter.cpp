@@ -255,7 +255,7 @@ class TextureEmitter {
         Write("v");
         break;
       case Opcode::kTexm3x2depth:
-        // depth = (w == 0) ? 1 : u' / w, clamped to [0, 1] (Wine, ps1x-reference.md 11.3).
+        // depth = (w == 0) ? 1 : u' / w, clamped to [0, 1] (Wine, docs/hardware.md 11.3).
         m_w->Line("PS_PRECISE float d = {};", DotTc(m_m, "s"));
         m_w->Line("PS_PRECISE float depth = d == 0.0 ? 1.0 : dot0 / d;");
         m_w->Line("state.yz = vec2(ps_clamp01(depth), 1.0);");

@@ -1,4 +1,4 @@
-// Texture instructions as GLSL (issue 4: texture stages are passes too), shared by the
+// Texture instructions as GLSL (texture stages are passes too), shared by the
 // per-stage and fused emitters. Each opcode is emitted as the statements of
 // src/reference/interpreter.cpp RunTexture in the same order, on the glsl/ helpers
 // (texture_ops.glsl, sampling.glsl), so that every float operation is the reference's.
@@ -15,7 +15,7 @@
 
 namespace ps1x::codegen {
 
-// What one instruction reads, for binding (design.md decision 4: only what is used).
+// What one instruction reads, for binding (docs/design.md decision 4: only what is used).
 struct InstructionIo {
   std::vector<Register> registers;  // register values read: locals RegisterName(reg)
   std::vector<Register> constants;  // constants read: locals RegisterName(c#)

@@ -1,5 +1,5 @@
-// Diagnostics are values (design.md decision 6, style.md rule 5): library code returns them,
-// only the CLI prints them and chooses an exit code.
+// Diagnostics are values (docs/design.md decision 6, CONTRIBUTING.md style rule 5): library code
+// returns them, only the CLI prints them and chooses an exit code.
 #pragma once
 
 #include <string>

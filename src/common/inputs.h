@@ -1,7 +1,7 @@
-// What a scene or `ps1x run` supplies to a shader (design.md "Data flow"): per-pixel interpolated
-// colours v# and texture coordinates t#, a coverage mask, bound textures with sampler state,
-// constants and bump-environment matrices. Every engine (reference, multipass, fused) consumes
-// exactly this, so they agree bit for bit on scenes as on full-screen quads.
+// What a scene or `ps1x run` supplies to a shader (docs/design.md "Data flow"): per-pixel
+// interpolated colours v# and texture coordinates t#, a coverage mask, bound textures with sampler
+// state, constants and bump-environment matrices. Every engine (reference, multipass, fused)
+// consumes exactly this, so they agree bit for bit on scenes as on full-screen quads.
 #pragma once
 
 #include <array>
@@ -18,7 +18,7 @@ constexpr int kMaxColors = 2;
 
 enum class TextureType { k2D, kCube, kVolume };
 
-// Texel formats as the hardware sampled them (issue 3: rgba8 default, signed V8U8, Q8W8V8U8).
+// Texel formats as the hardware sampled them (rgba8 default, signed V8U8, Q8W8V8U8).
 enum class TexelFormat {
   kRgba8,     // unsigned 8-bit: k/255 in [0,1]
   kV8U8,      // signed 8-bit two channels (du, dv): k/128 in [-1, 127/128]; b = a = 1
@@ -50,7 +50,7 @@ struct BumpEnv {
 };
 
 struct StageBinding {
-  bool bound = false;  // an unbound stage samples opaque black (0,0,0,1) (ps1x-reference.md 2.4)
+  bool bound = false;  // an unbound stage samples opaque black (0,0,0,1) (docs/hardware.md 2.4)
   Texture texture;
   Sampler sampler;
   BumpEnv bumpenv;
@@ -75,7 +75,7 @@ struct ShaderInputs {
   std::array<StageBinding, kMaxTextureStages> stages;
 };
 
-// An input given as ORIGIN + u*DU + v*DV with u = (x+0.5)/W, v = (y+0.5)/H (issue 3 contract).
+// An input given as ORIGIN + u*DU + v*DV with u = (x+0.5)/W, v = (y+0.5)/H (README "ps1x run").
 struct AffineInput {
   glm::vec4 origin{0, 0, 0, 0};
   glm::vec4 du{0, 0, 0, 0};

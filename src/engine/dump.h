@@ -1,4 +1,4 @@
-// Pass-by-pass dumps (issue 4, `--dump DIR`): for every stage, each register it wrote as an EXR
+// Pass-by-pass dumps (`--dump DIR`): for every stage, each register it wrote as an EXR
 // of exact values plus an 8-bit PNG preview, a manifest.json (stage, asm line, registers,
 // per-channel min/max, clip and saturate counts, time, preview mapping) and a labelled contact
 // sheet of every stage. Shared by `ps1x run`, `ps1x render` (one folder per object) and golden.

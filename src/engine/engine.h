@@ -1,4 +1,4 @@
-// The engines behind one interface (issue 4): the CPU reference interpreter, the multipass GL
+// The engines behind one interface: the CPU reference interpreter, the multipass GL
 // engine (one quantizing pass per stage) and the fused GL engine (one pass), all bit-identical.
 // A Session owns what is expensive to make - the GL context and its program cache - so that a
 // scene with many objects, a golden run or a benchmark makes them once.
@@ -25,7 +25,7 @@ struct RunRequest {
   const Profile* profile = nullptr;
   const ShaderInputs* inputs = nullptr;
   ReferenceOptions options;  // trace pixel (reference only), keep stage images
-  // Clip/saturate counts and depth (design.md decision 10). false: a plain render; the GL
+  // Clip/saturate counts and depth (docs/design.md decision 10). false: a plain render; the GL
   // engines write and read back r0 alone (and the kill state, which r0 depends on), and the
   // result's totals, stage counts and depth stay empty. The reference computes them anyway.
   bool statistics = true;

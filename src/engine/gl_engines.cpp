@@ -230,7 +230,7 @@ class RunTextures {
         const std::array<bool, 4> sg = gl::SignedChannels(b.texture.format);
         im.is_signed = glm::vec4(sg[0], sg[1], sg[2], sg[3]);
       }
-      // Otherwise: 1x1 opaque black, unsigned, nearest (ps1x-reference.md 2.4).
+      // Otherwise: 1x1 opaque black, unsigned, nearest (docs/hardware.md 2.4).
     }
     return &im;
   }
@@ -451,7 +451,7 @@ bool RunFused(RunContext& c) {
   return true;
 }
 
-// ps1x-reference.md 2.5: every r#.a is 0 after `phase`: one copy pass per r# held.
+// docs/hardware.md 2.5: every r#.a is 0 after `phase`: one copy pass per r# held.
 bool RunPhaseCopies(RunContext& c) {
   const gl::GlProgram* p = c.Program(
       gl::FragmentPrelude(*c.r.profile) + std::string(gl::GlslFile("phase.frag")), "phase");

@@ -1,4 +1,4 @@
-// The GL engines of a Session (issue 4): multipass (one quantizing pass per live stage, every
+// The GL engines of a Session: multipass (one quantizing pass per live stage, every
 // stage's registers and counters read back) and fused (the whole shader in one pass). Both
 // take their inputs converted once on the CPU with the reference's own functions
 // (docs/arithmetic.md "Inputs") and return the RunResult the reference returns, bit for bit.

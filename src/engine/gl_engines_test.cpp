@@ -1,4 +1,4 @@
-// The differential tests of issue 4: multipass vs fused vs the CPU reference interpreter (a
+// The differential tests: multipass vs fused vs the CPU reference interpreter (a
 // peer implementation of docs/arithmetic.md), identical grid integers - every stage's written
 // registers and clip/saturate counts (multipass), r0, killed, depth and the totals (both) - for
 // every valid fixture shader under every built-in profile that runs it, with textures bound
@@ -282,7 +282,7 @@ TEST(GlEngines, EveryFixture_EveryProfile_MultipassFusedReferenceIdentical) {
   EXPECT_GT(shaders, 40);
 }
 
-// design.md decision 10: a plain render (no statistics) gives the reference's r0 and kills,
+// docs/design.md decision 10: a plain render (no statistics) gives the reference's r0 and kills,
 // bit for bit, and reports no counts and no depth. Every fixture under its default profile.
 TEST(GlEngines, EveryFixture_PlainRender_R0AndKillsIdentical_NoStatistics) {
   Session session(TestBackend());
@@ -554,7 +554,7 @@ TEST(GlEngines, RandomValidPrograms_MultipassFusedReferenceIdentical) {
 }
 
 // ---- Determinism across backends: the same run on OSMesa and on EGL (surfaceless Mesa here)
-// gives identical bytes (integer-count arithmetic, design.md pitfall 3).
+// gives identical bytes (integer-count arithmetic, docs/design.md pitfall 3).
 TEST(GlEngines, OsMesaAndEgl_IdenticalBytes) {
   Session osmesa(Backend::kOsMesa), egl(Backend::kEgl);
   int compared = 0;
@@ -602,7 +602,7 @@ TEST(GlEngines, OsMesaAndEgl_IdenticalBytes) {
 // ---- Warnings: the GL engines report what the reference reports.
 TEST(GlEngines, AlphaReadAfterPhase_WarnsX001OnEveryEngine_AndReadsZero) {
   Session session(TestBackend());
-  // ps1x-reference.md 2.5: r0.a is lost at `phase`; `mov r0, r0` in phase 2 reads it (X001, line
+  // docs/hardware.md 2.5: r0.a is lost at `phase`; `mov r0, r0` in phase 2 reads it (X001, line
   // 6) and writes alpha 0, while rgb keeps 0.5 (r200's grid is 1/4096: 0.5 = 2048 counts).
   const std::string text =
       "ps.1.4\ndef c0, 0.5, 0.5, 0.5, 0.5\nmov r0, c0\nphase\nmov r1, c0\nmov r0, r0\n"
@@ -625,7 +625,7 @@ TEST(GlEngines, AlphaReadAfterPhase_WarnsX001OnEveryEngine_AndReadsZero) {
   }
 }
 
-// ---- Program cache (design.md decision 5): a second run compiles nothing; identical stages
+// ---- Program cache (docs/design.md decision 5): a second run compiles nothing; identical stages
 // share one program.
 TEST(GlEngines, ProgramCache_IdenticalStagesCompileOnce_SecondRunCompilesNothing) {
   Session session(TestBackend());

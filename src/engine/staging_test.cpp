@@ -1,4 +1,4 @@
-// Staging constraints on the GL stack (issue 4, docs/technique.md section 3): the seed's m = 8
+// Staging constraints on the GL stack (docs/technique.md section 3): the article's m = 8
 // chain with all _x4 (fixtures/shaders/pow_m8.psh) run by the multipass engine shows no clipping
 // at any intermediate stage for every n up to MaxN = 116.34 when its constants are A' = A K^(-1/m)
 // and B' = B K^(-1/m) (src/power Fit and MaxN, an independent statement of the bound), and it clips

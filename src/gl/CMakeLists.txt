@@ -1,8 +1,9 @@
-# GL plumbing (issue 4): contexts, float textures and FBOs, program cache, pass runner.
+# GL plumbing: contexts, float textures and FBOs, program cache, pass runner.
 
 # --- glad 2 loader, generated at build time from the specs shipped with python3-glad --------
 # --mx: the function table is a struct owned by each context object (no global GL state,
-# style.md rule 2); every entry point is loaded from the active backend (design.md pitfall 1).
+# CONTRIBUTING.md style rule 2); every entry point is loaded from the active backend
+# (docs/design.md pitfall 1).
 set(PS1X_GLAD_PYTHON /usr/bin/python3 CACHE FILEPATH "Python that has the glad 2 package")
 set(PS1X_GLAD /usr/bin/glad CACHE FILEPATH "glad 2 generator script")
 set(_glad_out ${PROJECT_BINARY_DIR}/generated/glad2)

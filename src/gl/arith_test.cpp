@@ -54,7 +54,7 @@ int64_t FloorDiv(int64_t n, int64_t d) {
   return q;
 }
 
-// docs/arithmetic.md step 3 (ps1x-reference.md 6.3), in half-steps.
+// docs/arithmetic.md step 3 (docs/hardware.md 6.3), in half-steps.
 int64_t Modify(int64_t k, int bits, const Profile& p) {
   const int64_t d = p.grid_denominator;
   int64_t h = 2 * k;
@@ -139,8 +139,9 @@ Expected Evaluate(const Case& c, const Profile& p) {
 
 #if PS1X_GL_HAS_REFERENCE
 // The same case through the CPU reference interpreter's arithmetic (src/reference), the peer
-// implementation every engine must match (style.md rule 4: C++ and GLSL agree). Returns the
-// result and saturated + 2 clipped per component; the harness's `source` op has no peer.
+// implementation every engine must match (CONTRIBUTING.md style rule 4: C++ and GLSL agree).
+// Returns the result and saturated + 2 clipped per component; the harness's `source` op has no
+// peer.
 bool EvaluateWithReference(const Case& c, const Profile& p, Vec* result, Vec* flags) {
   constexpr Opcode kOpcodes[] = {Opcode::kMov, Opcode::kAdd, Opcode::kSub, Opcode::kMul,
                                  Opcode::kMad, Opcode::kLrp, Opcode::kDp3, Opcode::kDp4,

@@ -11,10 +11,10 @@ namespace ps1x::gl {
 
 namespace {
 
-constexpr int kMaxTemps = 6;         // r0..r5 = REG_0..REG_5_ATI (ps1x-reference.md 10)
+constexpr int kMaxTemps = 6;         // r0..r5 = REG_0..REG_5_ATI (docs/hardware.md 10)
 constexpr int kMaxPairsPerPass = 8;  // "8 instruction pairs per pass" (10)
 
-// --- ps.1.4 -> ATI_fs tables (ps1x-reference.md 10) -------------------------------------------
+// --- ps.1.4 -> ATI_fs tables (docs/hardware.md 10) -------------------------------------------
 
 // One row per instruction: the ps.1.4 opcode, its ATI_fs operation, the GL enum and its name.
 struct OpRow {

@@ -1,7 +1,7 @@
 // A peer engine for ps.1.4: the validated Program translated into GL_ATI_fragment_shader, the GL
-// twin of ps.1.4 (ps1x-reference.md section 10), and run by Mesa (st_atifs_to_nir on llvmpipe).
+// twin of ps.1.4 (docs/hardware.md section 10), and run by Mesa (st_atifs_to_nir on llvmpipe).
 // It is not bit-exact emulation: it is an independent implementation of the same semantics that
-// the `float` profile of the reference is compared against (issue 4 "peer check";
+// the `float` profile of the reference is compared against (a peer check;
 // docs/atifs-peer.md lists every difference and why).
 //
 // Two steps, as in Mesa's own ATI_fs path: TranslateToAtifs turns the Program into a list of
@@ -36,10 +36,10 @@ enum class AtiSourceKind { kReg, kConst, kPrimaryColor, kSecondaryColor, kZero, 
 // register from pass 1.
 enum class AtiCoordKind { kTexCoord, kReg };
 
-// argRep (ps1x-reference.md 6.4 replicate selectors).
+// argRep (docs/hardware.md 6.4 replicate selectors).
 enum class AtiRep { kNone, kRed, kGreen, kBlue, kAlpha };
 
-// SWIZZLE_STR/STQ/STR_DR/STQ_DQ (ps1x-reference.md 10: .xyz, .xyw, _dz, _dw).
+// SWIZZLE_STR/STQ/STR_DR/STQ_DQ (docs/hardware.md 10: .xyz, .xyw, _dz, _dw).
 enum class AtiSwizzle { kStr, kStq, kStrDr, kStqDq };
 
 // argMod bits; Mesa and the spec apply them COMP -> BIAS -> 2X -> NEGATE, D3D's order (6.1).
@@ -75,7 +75,7 @@ struct AtiCall {
   int instruction = -1;  // the Program::instructions index it came from (-1: inserted)
 };
 
-// How constants outside ATI_fs's [0,1] are set (ps1x-reference.md 10: "GL values must be in
+// How constants outside ATI_fs's [0,1] are set (docs/hardware.md 10: "GL values must be in
 // [0,1]"; D3D allows [-1,1]).
 enum class AtiConstantEncoding {
   // A constant with a negative component is stored as (c + 1) / 2 and every read adds BIAS|2X,
@@ -143,7 +143,7 @@ enum class AtiTexels {
 class AtifsRenderer {
  public:
   // nullptr and a reason naming what is missing: the extension, or an entry point the loader
-  // could not resolve (design.md pitfall 1).
+  // could not resolve (docs/design.md pitfall 1).
   static std::unique_ptr<AtifsRenderer> Create(const GlContext& ctx, std::string* reason);
   ~AtifsRenderer();
   AtifsRenderer(const AtifsRenderer&) = delete;

@@ -92,7 +92,7 @@ std::unique_ptr<AtifsRenderer> AtifsRenderer::Create(const GlContext& ctx, std::
     return nullptr;
   }
   const GladGLContext& gl = ctx.gl();
-  // design.md pitfall 1: libOSMesa does not export these; they must come from the backend's
+  // docs/design.md pitfall 1: libOSMesa does not export these; they must come from the backend's
   // GetProcAddress (glad), or the calls would silently reach a dispatcher that does nothing.
   const std::pair<const char*, const void*> kEntryPoints[] = {
       {"glGenFragmentShadersATI", reinterpret_cast<const void*>(gl.GenFragmentShadersATI)},
@@ -163,7 +163,7 @@ struct RenderResources {
   bool shader_enabled = false;
 };
 
-// The target: RGBA32F, written unclamped (the context turns colour clamping off, design.md
+// The target: RGBA32F, written unclamped (the context turns colour clamping off, docs/design.md
 // pitfall 5), cleared to the background.
 bool MakeTarget(const ExecutionPlan& plan, GLuint fbo, RenderResources* res, std::string* reason) {
   const GladGLContext& gl = res->gl;

@@ -1,5 +1,5 @@
-// Peer check (issue 4): ps.1.4 shaders through Mesa's GL_ATI_fragment_shader (the GL twin of
-// ps.1.4, ps1x-reference.md 10) against the CPU reference under the `float` profile. Where the
+// Peer check: ps.1.4 shaders through Mesa's GL_ATI_fragment_shader (the GL twin of
+// ps.1.4, docs/hardware.md 10) against the CPU reference under the `float` profile. Where the
 // two implement the same semantics they agree to float rounding; every other difference is
 // asserted to be exactly the one docs/atifs-peer.md explains.
 #include "gl/atifs.h"
@@ -175,7 +175,7 @@ PeerRun RunPeer(AtifsRenderer& renderer, const Parsed& p, const ShaderInputs& in
 }
 
 TEST_F(Atifs, EntryPoints_LoadedAndATrivialShaderReplacesFixedFunction) {
-  // design.md pitfall 1: a call bound to libGL's dispatcher would do nothing and leave the
+  // docs/design.md pitfall 1: a call bound to libGL's dispatcher would do nothing and leave the
   // fixed-function result. Fixed function with no texture outputs the primary colour; MOV
   // REG_0 <- CON_0 must output the constant instead.
   ShaderInputs in;
@@ -203,7 +203,7 @@ TEST_F(Atifs, EntryPoints_LoadedAndATrivialShaderReplacesFixedFunction) {
   }
 }
 
-// --- translation, checked against ps1x-reference.md section 10 (no GL needed) -----------------
+// --- translation, checked against docs/hardware.md section 10 (no GL needed) -----------------
 
 std::string Translated(const std::string& body, const AtifsOptions& options = {}) {
   auto p = Front("ps.1.4\n" + body, "t.psh");
@@ -382,7 +382,7 @@ TEST_F(Atifs, Fixtures_AgreeWithTheFloatReferenceWithinTheDocumentedTolerance) {
 // --- documented differences, each asserted as explained ------------------------------------------
 
 TEST_F(Atifs, AlphaAfterPhase_MesaKeepsThePhaseOneAlphaTheReferenceZeroesIt) {
-  // ps1x-reference.md 2.5: crossing `phase` destroys every r#'s alpha (the reference: 0); ATI_fs
+  // docs/hardware.md 2.5: crossing `phase` destroys every r#'s alpha (the reference: 0); ATI_fs
   // makes the 4th loopback component undefined, and Mesa's STR swizzle passes it through.
   auto p = Front(
       "ps.1.4\ndef c0, 0.25, 0.5, 0.75, 0.625\ntexld r1, t1\nmov r0, c0\nphase\n"
@@ -427,7 +427,7 @@ TEST_F(Atifs, RegisterRange_NoClampAtEightOnEitherSide) {
 }
 
 TEST_F(Atifs, OffGridColours_DifferByTheReferencesEightBitIteration) {
-  // The `float` profile iterates v# at 8 bits (fixed_point ColorValue, ps1x-reference.md 2.2);
+  // The `float` profile iterates v# at 8 bits (fixed_point ColorValue, docs/hardware.md 2.2);
   // ATI_fs gets the float colour. mad r0, r0, r1, v0 adds v0, so the difference is v0's
   // rounding to k/255: at most 0.5/255 (+ the fused mad's rounding), and not zero.
   auto p = Front(ReadText(std::filesystem::path(PS1X_SOURCE_DIR) / "fixtures" / "shaders" /

@@ -11,7 +11,7 @@ namespace ps1x::gl {
 
 namespace {
 
-// Features ps1x needs, checked by name (design.md pitfall 2: the version number lies).
+// Features ps1x needs, checked by name (docs/design.md pitfall 2: the version number lies).
 constexpr std::string_view kRequiredExtensions[] = {
     "GL_ARB_texture_float",       // RGBA32F register textures
     "GL_ARB_framebuffer_object",  // render into register textures
@@ -56,7 +56,7 @@ bool GlContext::Initialize(GLADuserptrloadfunc load, void* userptr, std::string*
     return false;
   }
 
-  // design.md pitfall 5: float render targets hold values outside [0,1] only without
+  // docs/design.md pitfall 5: float render targets hold values outside [0,1] only without
   // fragment colour clamping; readback must not clamp either.
   if (m_gl.ClampColorARB) {
     for (GLenum target :

@@ -1,6 +1,6 @@
-// A GL context is an object passed in (style.md rule 2): no current-context globals, no
-// singletons. Every GL entry point is called through the context's own function table, loaded
-// from the active backend (design.md "Pitfalls" 1): libOSMesa for OSMesa, libEGL/libOpenGL for
+// A GL context is an object passed in (CONTRIBUTING.md style rule 2): no current-context globals,
+// no singletons. Every GL entry point is called through the context's own function table, loaded
+// from the active backend (docs/design.md "Pitfalls" 1): libOSMesa for OSMesa, libEGL/libOpenGL for
 // EGL. The binary never links libGL's dispatcher for GL calls.
 #pragma once
 

@@ -21,7 +21,7 @@ TEST(Context, OsMesa_Creates_WithGlsl120AndFloatTargets) {
   EXPECT_TRUE(ctx->HasExtension("GL_ARB_texture_float"));
   EXPECT_TRUE(ctx->HasExtension("GL_ARB_framebuffer_object"));
   EXPECT_FALSE(ctx->HasExtension("GL_ARB_texture"));  // a prefix is not a name
-  // Extension entry points come from libOSMesa itself (design.md pitfall 1).
+  // Extension entry points come from libOSMesa itself (docs/design.md pitfall 1).
   EXPECT_NE(ctx->gl().GenFramebuffers, nullptr);
   EXPECT_NE(ctx->gl().ClampColorARB, nullptr);
   RecordProperty("renderer", ctx->info().renderer);

@@ -30,7 +30,7 @@ Fn EglProc(const char* name) {
 
 // The loader state glad's user pointer carries. With EGL_KHR_get_all_proc_addresses,
 // eglGetProcAddress answers core functions too; without it the core functions come from
-// libOpenGL (glvnd), never from libGL or libOSMesa (design.md pitfall 1).
+// libOpenGL (glvnd), never from libGL or libOSMesa (docs/design.md pitfall 1).
 struct EglLoader {
   void* libopengl = nullptr;
 };

@@ -1,5 +1,5 @@
 # Embeds the hand-written GLSL of glsl/ into a C++ header so that the binary is relocatable
-# (style.md rule 6: static GLSL lives in glsl/, not in C++ strings).
+# (CONTRIBUTING.md style rule 6: static GLSL lives in glsl/, not in C++ strings).
 # Run as: cmake -DOUT=<header> -DFILES="a.glsl;b.frag" -DROOT=<glsl dir> -P embed_glsl.cmake
 set(_body "// Generated from glsl/ by src/gl/embed_glsl.cmake. Do not edit.\n#pragma once\n\n")
 string(APPEND _body "#include <string_view>\n\nnamespace ps1x::gl::embedded {\n\n")

@@ -44,7 +44,7 @@ float Modify(float x, int bits) {
   return x;
 }
 
-// ps1x-reference.md 4, evaluated as written; returns the value after shift and _sat.
+// docs/hardware.md 4, evaluated as written; returns the value after shift and _sat.
 V Evaluate(const Case& c, V* saturated) {
   std::array<V, 3> s{};
   for (int i = 0; i < 3; ++i)

@@ -12,7 +12,7 @@ namespace ps1x::gl {
 
 namespace {
 
-// Helper files in docs/arithmetic.md order (style.md rule 4: same order as the C++).
+// Helper files in docs/arithmetic.md order (CONTRIBUTING.md style rule 4: same order as the C++).
 constexpr std::string_view kQuantizedHelpers[] = {
     "fetch.glsl",        // register fetch at texel centres
     "int.glsl",          // exact integer tools
@@ -23,7 +23,7 @@ constexpr std::string_view kQuantizedHelpers[] = {
     "result.glsl",       // steps 7-8
     "write_mask.glsl",   // step 9
     "sampling.glsl",     // texture inputs (docs/arithmetic.md "Inputs")
-    "texture_ops.glsl",  // texture-addressing values: reals, stores (ps1x-reference.md 7.1)
+    "texture_ops.glsl",  // texture-addressing values: reals, stores (docs/hardware.md 7.1)
 };
 constexpr std::string_view kFloatHelpers[] = {
     "fetch.glsl",        // register fetch at texel centres
@@ -31,7 +31,7 @@ constexpr std::string_view kFloatHelpers[] = {
     "float.glsl",        // steps 3-7 on reals
     "write_mask.glsl",   // step 9
     "sampling.glsl",     // texture inputs (docs/arithmetic.md "Inputs")
-    "texture_ops.glsl",  // texture-addressing values: reals, stores (ps1x-reference.md 7.1)
+    "texture_ops.glsl",  // texture-addressing values: reals, stores (docs/hardware.md 7.1)
 };
 
 void Append(std::string* out, std::string_view file) {
@@ -62,7 +62,7 @@ std::string FragmentPrelude(const Profile& profile) {
   // `precise` (GL_ARB_gpu_shader5, accepted by Mesa and GPU drivers in a 1.20 shader) keeps the
   // compiler from contracting a * b + c into a fused multiply-add or rewriting a lerp, so that
   // the float steps (the `float` profile, texture addressing) are the reference's
-  // (design.md pitfall 3). Without the extension PS_PRECISE is empty.
+  // (docs/design.md pitfall 3). Without the extension PS_PRECISE is empty.
   out +=
       "#extension GL_ARB_gpu_shader5 : enable\n#ifdef GL_ARB_gpu_shader5\n"
       "#define PS_PRECISE precise\n#else\n#define PS_PRECISE\n#endif\n";

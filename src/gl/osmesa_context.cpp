@@ -9,7 +9,7 @@ namespace {
 
 constexpr int kBufferSize = 4;  // default framebuffer edge; passes render into FBOs
 
-// glad's user-pointer loader: every entry point comes from libOSMesa (design.md pitfall 1),
+// glad's user-pointer loader: every entry point comes from libOSMesa (docs/design.md pitfall 1),
 // including extension functions such as GL_ATI_fragment_shader's, which would otherwise bind
 // silently to libGL's dispatcher and do nothing.
 GLADapiproc LoadOsMesa(void*, const char* name) {

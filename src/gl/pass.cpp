@@ -98,7 +98,7 @@ bool PassRunner::Run(const Pass& pass, std::string* reason, double* ms) {
     const PassInput& in = pass.inputs[i];
     const GLint loc = pass.program->UniformLocation(in.sampler);
     if (loc < 0) {
-      // An input the shader does not read is a planning error (design.md decision 4).
+      // An input the shader does not read is a planning error (docs/design.md decision 4).
       *reason = fmt::format("pass input '{}' is not an active sampler of the program", in.sampler);
       gl.UseProgram(0);
       gl.BindFramebuffer(GL_FRAMEBUFFER, 0);

@@ -46,7 +46,7 @@ TEST(Pass, Upload_Readback_RoundTripsEveryBit) {
 }
 
 // One draw: gl_FragData[0] copies the input bit for bit (texel-centre nearest fetch),
-// [1] holds a uniform unclamped (5 and -3, design.md pitfall 5), [2] each pixel's position, so
+// [1] holds a uniform unclamped (5 and -3, docs/design.md pitfall 5), [2] each pixel's position, so
 // every pixel ran exactly once and at the texel it is stored in (no flip, no offset).
 TEST(Pass, FullScreenQuad_CopiesInputAndWritesUnclampedValues) {
   GlHarness h;

@@ -1,4 +1,4 @@
-// Programs cached by their full text (design.md decision 5): identical stages compile once.
+// Programs cached by their full text (docs/design.md decision 5): identical stages compile once.
 // On llvmpipe a link costs tens of milliseconds cold, a lookup microseconds; both are counted
 // so that benchmarks report cold (compiles) and warm (cache hits) separately.
 #pragma once

@@ -15,7 +15,7 @@ namespace ps1x::gl {
 std::array<bool, 4> SignedChannels(TexelFormat format);
 
 // One 2D image (the first, for volumes and cubes), width * height texels from the top row; an
-// empty texture gives a 1x1 opaque black image, as an unbound stage samples (ps1x-reference.md
+// empty texture gives a 1x1 opaque black image, as an unbound stage samples (docs/hardware.md
 // 2.4).
 std::vector<glm::vec4> TexelImage(const Texture& texture, int* width, int* height);
 

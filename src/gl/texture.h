@@ -1,5 +1,5 @@
 // Register textures: RGBA32F, nearest filtering, clamp to edge, fetched at exact texel centres
-// (design.md decision 2: counts are exact integers held in float). Row 0 of an image is GL row
+// (docs/design.md decision 2: counts are exact integers held in float). Row 0 of an image is GL row
 // 0; every pass addresses texels by gl_FragCoord, so no image is ever flipped.
 #pragma once
 

@@ -107,7 +107,7 @@ std::string ParseCaseJson(const json& j, GoldenCase* c) {
       if (!t["reason"].is_string()) return "thresholds.reason: expected a string";
       c->tolerance_reason = t["reason"].get<std::string>();
     }
-    // A tolerance is a claim about the engines; it must say why (style.md rule 7).
+    // A tolerance is a claim about the engines; it must say why (CONTRIBUTING.md style rule 7).
     if (!c->exact() && c->tolerance_reason.empty())
       return "thresholds: expected a \"reason\" for a tolerance that is not exact";
   }

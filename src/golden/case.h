@@ -1,4 +1,4 @@
-// A golden case (issue 8): a folder fixtures/golden/<case>/ holding case.json (what to render,
+// A golden case: a folder fixtures/golden/<case>/ holding case.json (what to render,
 // with which engine, and the tolerances with their reason) and the references in ref/.
 //
 // case.json, every key checked (a typo must not loosen or silently skip a test):

@@ -1,4 +1,4 @@
-// `ps1x golden check` for one case (issue 8): render, compare strictly with the stored
+// `ps1x golden check` for one case: render, compare strictly with the stored
 // references (image/compare.h: size, channel, format and NaN/Inf mismatches fail), try the stored
 // variants when the default does not pass, and on a failure write the actual image, the
 // difference images and name the first stage whose registers differ, with pixel and values.

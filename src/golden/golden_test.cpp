@@ -1,5 +1,5 @@
-// The golden runner (issue 8) on cases built in a temporary folder, with the CPU reference engine.
-// Expected values come from hand derivations of the ps.1.x rules (ps1x-reference.md sections 4-6:
+// The golden runner on cases built in a temporary folder, with the CPU reference engine.
+// Expected values come from hand derivations of the ps.1.x rules (docs/hardware.md sections 4-6:
 // one rounding per instruction, nearest with ties up on nv2x, range [-256, 255] counts), or from
 // values the test itself planted in a reference - never from the runner's output.
 #include <gtest/gtest.h>

@@ -1,6 +1,6 @@
 // The stored references of a golden case (layout in golden/case.h) and `ps1x golden update`:
 // re-render, compare with what is stored, and rewrite only what changed - each file written to a
-// temporary and renamed (design.md decision 7) - with provenance next to it.
+// temporary and renamed (docs/design.md decision 7) - with provenance next to it.
 #pragma once
 
 #include <nlohmann/json.hpp>

@@ -1,4 +1,4 @@
-// Renders one golden case with one engine (issue 8): a `ps1x run` invocation or a scene, into
+// Renders one golden case with one engine: a `ps1x run` invocation or a scene, into
 // what the references hold - the final image as exact reals and as the 8-bit target, and every
 // live stage's written registers.
 #pragma once

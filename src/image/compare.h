@@ -1,4 +1,4 @@
-// The strict golden-image comparer (issue 8). Built on OIIO's ImageBufAlgo::compare for the error
+// The strict golden-image comparer. Built on OIIO's ImageBufAlgo::compare for the error
 // statistics, but stricter than OIIO 2.4's idiff where idiff hides real breakage:
 //   - a size, channel-count or (for files) pixel-format mismatch FAILS; idiff 2.4 compares over
 //     the union of the two windows padded with black, and ignores extra channels, and passes;
@@ -30,7 +30,7 @@ std::string_view VerdictName(Verdict v);  // "pass", "warn", "fail"
 
 // Per-channel absolute differences |expected - actual|. A pixel is "over fail" when any channel
 // differs by more than `fail`, "over warn" likewise for `warn`. Defaults are exact (the engines
-// are deterministic, design.md decision 2): any difference fails.
+// are deterministic, docs/design.md decision 2): any difference fails.
 struct CompareThresholds {
   double fail = 0;         // idiff -fail (idiff's default 1e-6; ours 0: exact)
   double failpercent = 0;  // idiff -failpercent: % of pixels allowed over `fail`

@@ -1,4 +1,4 @@
-// A contact sheet (issue 4, "Dumps"): several labelled images side by side in one PNG, for a
+// A contact sheet (`--dump`): several labelled images side by side in one PNG, for a
 // quick look at every stage of a dump.
 #pragma once
 

@@ -1,4 +1,4 @@
-// The HTML page of a golden run (issue 8, `--report DIR`): one row per case with expected |
+// The HTML page of a golden run (`--report DIR`): one row per case with expected |
 // actual | difference | heatmap images and the comparer's numbers. Self-contained (inline CSS,
 // no scripts), image links relative to the page, written atomically.
 #pragma once

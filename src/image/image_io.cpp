@@ -126,8 +126,8 @@ bool IsFloatType(OIIO::TypeDesc t) {
          t.basetype == OIIO::TypeDesc::DOUBLE;
 }
 
-// 16-bit to 8-bit, rounded to nearest: k8 = round(k16 * 255 / 65535) (issue 3: "16-bit rounded to
-// 8").
+// 16-bit to 8-bit, rounded to nearest: k8 = round(k16 * 255 / 65535) (the run contract: "16-bit
+// rounded to 8").
 uint8_t Round16To8(uint16_t v) {
   return static_cast<uint8_t>((static_cast<uint32_t>(v) * 255u + 32767u) / 65535u);
 }

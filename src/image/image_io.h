@@ -28,7 +28,7 @@ struct FloatImage {
 // Reads any OIIO-readable file. Returns nullopt and a one-line reason on failure.
 std::optional<FloatImage> ReadImage(const std::string& path, std::string* reason);
 
-// Reads a file as an 8-bit texture the hardware would sample (issue 3): RGBA8 unless `format`
+// Reads a file as an 8-bit texture the hardware would sample: RGBA8 unless `format`
 // asks for a signed format. 8- and 16-bit integer files are converted (16-bit rounded to 8);
 // a float file is an error unless the format is a float format (none built in yet).
 // Channel mapping: rgba8 reads 1 channel as grey (a = 255), 2 as grey + alpha, 3 as RGB (a = 255);

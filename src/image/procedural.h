@@ -1,4 +1,4 @@
-// Procedural textures of the `ps1x run` input contract (issue 3): `solid:r,g,b,a`, `ramp`,
+// Procedural textures of the `ps1x run` input contract: `solid:r,g,b,a`, `ramp`,
 // `checker:SIZE`. They are what the hardware sampled: 8-bit texels (common/inputs.h Texture),
 // so the reference and the GL engines read the same bytes.
 //
@@ -7,7 +7,7 @@
 //   ramp           256x256, texel (x, y) = (x, y, 0, 255): red = column, green = row
 //   checker:SIZE   256x256, SIZE-texel squares, rgb 0 where (x/SIZE + y/SIZE) is even (so the
 //                  top-left square is black) and 255 where it is odd; alpha 255
-// Signed formats (v8u8, q8w8v8u8), two's-complement byte s means s/128 (ps1x-reference.md 2.4):
+// Signed formats (v8u8, q8w8v8u8), two's-complement byte s means s/128 (docs/hardware.md 2.4):
 //   solid:r,g,b,a  each value clamped to [-1, 127/128], s = floor(v*128 + 0.5)
 //   ramp           texel (x, y) = (x-128, y-128, 0, 127): the whole signed range left to right
 //   checker:SIZE   -128 on the even squares, 127 on the odd ones; alpha 127

@@ -49,7 +49,7 @@ RegisterPlane MakeRegisterPlane(const std::string& name, int width, int height, 
 
 float RealValue(const RegisterPlane& plane, size_t i, int c) {
   float v = plane.values[i * 4 + c];
-  // Counts and denominators are exact in float (< 2^24, design.md decision 2), so one float
+  // Counts and denominators are exact in float (< 2^24, docs/design.md decision 2), so one float
   // division is the correctly rounded real value; a double division then a cast could round twice.
   return plane.denominator > 0 ? v / static_cast<float>(plane.denominator) : v;
 }

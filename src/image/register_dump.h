@@ -1,4 +1,4 @@
-// Register dumps (issue 4, "Dumps"): each register a stage wrote, as an EXR holding the exact
+// Register dumps (`--dump`): each register a stage wrote, as an EXR holding the exact
 // values and an 8-bit PNG preview whose mapping is data the manifest records. Takes plain floats
 // plus a grid denominator, so this module does not depend on src/reference: a RunResult's
 // RegisterImage converts with MakeRegisterPlane(reg name, w, h, mask, run.grid_denominator,

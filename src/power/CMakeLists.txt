@@ -1,4 +1,4 @@
-# The technique of the seed (docs/technique.md): fit, modifier chains, max n, quantization-aware
+# The article's technique (docs/technique.md): fit, modifier chains, max n, quantization-aware
 # constants, translate texture, shader generator. Numerics only, no GL.
 ps1x_module(power ps1x_common ps1x_asm ps1x_profile fmt::fmt)
 # PrefetchFits spreads distinct fits over the cores.

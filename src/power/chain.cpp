@@ -14,7 +14,7 @@ void Error(Diagnostics* d, const char* code, std::string message) {
   if (d) d->push_back({Severity::kError, code, "", {}, std::move(message)});
 }
 
-// Shift spellings, one row per multiplier (ps1x-reference.md 6.2; _x8 is ps.1.4 only).
+// Shift spellings, one row per multiplier (docs/hardware.md 6.2; _x8 is ps.1.4 only).
 struct ShiftName {
   const char* name;
   int shift;

@@ -22,7 +22,7 @@ struct ModifierChain {
 // log2(m) when m is a power of two in [1, 64], else nullopt.
 std::optional<int> ChainLevels(int m);
 
-// Every instruction with the same shift: the seed's all-_x4 chain is UniformChain(8, 2).
+// Every instruction with the same shift: the article's all-_x4 chain is UniformChain(8, 2).
 ModifierChain UniformChain(int m, int shift);
 
 // "x4,x4,x4,x4" (one entry per instruction, m = 2^(count-1)) or one entry "x4" applied to

@@ -63,7 +63,7 @@ int64_t FinishProduct(int64_t n, int shift, bool sat, const Profile& p) {
   return Finish(n, shift, sat, p);
 }
 
-// Step 3 in half-steps: the NV unsigned-mapping clamp first (ps1x-reference.md 6.3).
+// Step 3 in half-steps: the NV unsigned-mapping clamp first (docs/hardware.md 6.3).
 int64_t InvertHalfSteps(int64_t h, const Profile& p) {
   const int64_t two_d = 2 * int64_t{p.grid_denominator};
   if (p.unsigned_mapping_clamps) h = std::clamp<int64_t>(h, 0, two_d);

@@ -1,4 +1,4 @@
-// The power chain as a profile computes it, for the quantization-aware search (issue 5).
+// The power chain as a profile computes it, for the quantization-aware search.
 //
 // TEMPORARY: this is a small, literal statement of docs/arithmetic.md for the few operations
 // the chain uses (mad, mul; negate, invert; shift; round once; _sat; range clamp). It should be
@@ -28,7 +28,7 @@ double RealValue(double value, const Profile& profile);
 // (step 4: h0 h1, or 2D h for a plain operand), finished by steps 5-8: shift, round once,
 // _sat, range clamp. Quantized profiles only.
 int64_t FinishProduct(int64_t n, int shift, bool sat, const Profile& profile);
-// `1-x` on half-steps, with the NV unsigned-mapping clamp first (ps1x-reference.md 6.3).
+// `1-x` on half-steps, with the NV unsigned-mapping clamp first (docs/hardware.md 6.3).
 int64_t InvertHalfSteps(int64_t h, const Profile& profile);
 // `_bias` (x - 1/2) on half-steps, with the NV unsigned-mapping clamp first.
 int64_t BiasHalfSteps(int64_t h, const Profile& profile);

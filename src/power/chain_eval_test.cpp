@@ -61,7 +61,7 @@ TEST(ChainEval, InputsFollowArithmeticContract) {
   EXPECT_EQ(TexelValue(1, r200), 16);
   EXPECT_EQ(TexelValue(128, r200), 2056);
   EXPECT_EQ(TexelValue(255, r200), 4096);
-  // Constants clamp to [-1, 1] first (ps1x-reference.md 2.1): 0.074325 * 255 = 18.95 -> 19.
+  // Constants clamp to [-1, 1] first (docs/hardware.md 2.1): 0.074325 * 255 = 18.95 -> 19.
   EXPECT_EQ(ConstantValue(0.074325, Nv2x()), 19);
   EXPECT_EQ(ConstantValue(-3.0, Nv2x()), -255);
   const Profile& f = *FindBuiltinProfile("float");

@@ -10,13 +10,13 @@ namespace ps1x::power {
 namespace {
 
 TEST(Chain, KForAllX4_IsFourToThe2mMinus1) {
-  // technique.md section 3: with _x4 everywhere K = 4^(2m-1).
+  // docs/technique.md section 3: with _x4 everywhere K = 4^(2m-1).
   for (int m : {1, 2, 4, 8, 16, 32, 64}) {
     ModifierChain c = UniformChain(m, 2);
     EXPECT_EQ(c.m(), m);
     EXPECT_DOUBLE_EQ(static_cast<double>(Log2K(c)), 2.0 * (2 * m - 1));
   }
-  // Seed constant: K^(-1/8) = 4^(-15/8) = 0.074325 for m = 8.
+  // The article's constant: K^(-1/8) = 4^(-15/8) = 0.074325 for m = 8.
   EXPECT_NEAR(KInvRoot(UniformChain(8, 2)), 0.074325, 5e-7);
 }
 
@@ -47,7 +47,7 @@ TEST(Chain, ParseRejectsBadText) {
 }
 
 TEST(Chain, MaxN_MatchesSeedTable) {
-  // technique.md section 3 table (seed: 116.34 for m = 8 all _x4).
+  // docs/technique.md section 3 table (seed: 116.34 for m = 8 all _x4).
   struct Row {
     int m;
     double k_inv_root;

@@ -140,7 +140,7 @@ std::optional<GeneratedShader> GenerateDesignShader(const ShaderOptions& o, Diag
   g.texture_stages = static_cast<int>(tex.size());
   if (g.arithmetic_slots > 8) {
     Error(diags, "T041",
-          fmt::format("expected at most 8 arithmetic slots (ps1x-reference.md 1), found {} for "
+          fmt::format("expected at most 8 arithmetic slots (docs/hardware.md 1), found {} for "
                       "design {} with --use {}",
                       g.arithmetic_slots, d->name, ShaderUseName(o.use)));
     return std::nullopt;

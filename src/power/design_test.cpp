@@ -96,7 +96,7 @@ TEST(Design, SearchErrorsMatchLongDouble) {
 }
 
 // The whole search over n in [8, 116] reaches the target 0.03 on nv2x; the article's own
-// constants do not (technique.md 6 gives 0.082 for the 1/255 grid).
+// constants do not (docs/technique.md 6 gives 0.082 for the 1/255 grid).
 TEST(Design, SplitBeatsTargetArticleDoesNot) {
   std::vector<double> ns;
   for (int n = 8; n <= 116; ++n) ns.push_back(n);

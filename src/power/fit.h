@@ -1,4 +1,4 @@
-// The minimax fit of the seed's approximation (docs/technique.md section 2):
+// The minimax fit of the article's approximation (docs/technique.md section 2):
 //   x^n ~= max(A x + B, 0)^m   on [0,1],  A + B = 1,
 // with the second crossing point k chosen so that the largest error left of k equals the
 // largest error right of k (equioscillation).

@@ -28,7 +28,7 @@ PowerFit MustFit(double n, int m) {
 }
 
 TEST(Fit, SeedValues_N16M8_And_N100M8) {
-  // technique.md section 2 (*checked* values): A ~= 1.918, err ~= 0.0082; A ~= 11.576, 0.0149.
+  // docs/technique.md section 2 (*checked* values): A ~= 1.918, err ~= 0.0082; A ~= 11.576, 0.0149.
   PowerFit f16 = MustFit(16, 8);
   EXPECT_NEAR(f16.a, 1.918, 0.0005);
   EXPECT_NEAR(f16.b, 1 - f16.a, 1e-15);

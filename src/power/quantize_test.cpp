@@ -14,7 +14,7 @@ const Profile& Named(const char* name) {
 }
 
 TEST(Quantize, FloatFitErrors_MatchTechniqueSimulation) {
-  // technique.md section 6 (an independent simulation): per-pixel form, m = 8, all _x4,
+  // docs/technique.md section 6 (an independent simulation): per-pixel form, m = 8, all _x4,
   // float-fit constants, max error over the 256 inputs.
   struct Row {
     double n;
@@ -36,7 +36,7 @@ TEST(Quantize, FloatFitErrors_MatchTechniqueSimulation) {
 }
 
 TEST(Quantize, OptimizedN100_MatchesTechnique) {
-  // technique.md section 6: on the 1/255 grid n = 100 goes from 0.082 to 0.024.
+  // docs/technique.md section 6: on the 1/255 grid n = 100 goes from 0.082 to 0.024.
   Diagnostics d;
   auto q = OptimizePerPixel({100}, UniformChain(8, 2), Named("nv2x"), &d);
   ASSERT_TRUE(q);

@@ -26,7 +26,7 @@ struct UseInfo {
 constexpr UseInfo kUses[] = {
     {ShaderUse::kPlain, "plain", "x = stage 0 red, r0 = x^n in every channel"},
     {ShaderUse::kPhong, "phong",
-     "per-pixel Phong, seed Listing 14 layout: I = KAmb LAmb + KDiff LDiff (N.L) + "
+     "per-pixel Phong, the article's Listing 14 layout: I = KAmb LAmb + KDiff LDiff (N.L) + "
      "KSpec LSpec (N.H)^n"},
     {ShaderUse::kStep, "step",
      "smooth conditional: y = sat(x + 1 - threshold)^n, r0.rgb = lerp(low, high, y), r0.a = y"},
@@ -49,7 +49,7 @@ struct ChainRegs {
   bool last_full = false;  // the last instruction writes every channel (r0 = x^n)
 };
 
-// The power chain (technique.md 3-4): the mad with _sat (max(., 0), squaring a negative value
+// The power chain (docs/technique.md 3-4): the mad with _sat (max(., 0), squaring a negative value
 // would make it positive), then the squarings, each with its own shift.
 std::vector<Line> ChainLines(const ModifierChain& chain, bool per_pixel, const ChainRegs& r) {
   std::vector<Line> lines;
@@ -61,7 +61,7 @@ std::vector<Line> ChainLines(const ModifierChain& chain, bool per_pixel, const C
         (i == 0 ? "mad" : "mul") + ShiftSuffix(chain.shifts[i]) + (i == 0 ? "_sat" : "");
     if (i == 0 && per_pixel)
       lines.push_back({fmt::format("{} {}, -{}.a, 1-{}, {}.a", op, dst, r.a_tex, r.x, r.c_a),
-                       "z = c - A'(1 - x), saturated (technique.md 4)"});
+                       "z = c - A'(1 - x), saturated (docs/technique.md 4)"});
     else if (i == 0)
       lines.push_back({fmt::format("{} {}, {}, {}.a, {}.a", op, dst, r.x, r.c_a, r.c_b),
                        "z = A' x + B', saturated"});
@@ -152,7 +152,7 @@ struct Layout {
   std::vector<Def> defs;
   std::vector<Slot> slots;
   ChainRegs regs;
-  // Register names: ps.1.1-1.3 sample into t#, ps.1.4 into r# with texld (ps1x-reference.md 5).
+  // Register names: ps.1.1-1.3 sample into t#, ps.1.4 into r# with texld (docs/hardware.md 5).
   std::string Tex(int s) const { return fmt::format("{}{}", v14 ? "r" : "t", s); }
   void Sample(int s, const char* what) {
     tex_lines.push_back(
@@ -160,7 +160,7 @@ struct Layout {
   }
   // plain: x from stage 0 red, x^n in r0; step: lerp by sat(x + 1 - threshold)^n.
   bool PlainOrStep(Diagnostics* diags);
-  // The article's Listing 14 layout (technique.md 5).
+  // The article's Listing 14 layout (docs/technique.md 5).
   void Phong();
   // Spotlight cone falloff times the diffuse term.
   bool Spot(Diagnostics* diags);
@@ -205,7 +205,7 @@ void Layout::Phong() {
                     n = Tex(0);
   defs[0].v = {o.ambient[0], o.ambient[1], o.ambient[2], defs[0].v[3]};
   defs[0].comment = std::string("rgb = KAmb LAmb, ") + defs[0].comment;
-  if (!per_pixel) {  // B' moves to c3: c1 and c2 are the seed's LDiff and LSpec
+  if (!per_pixel) {  // B' moves to c3: c1 and c2 are the article's LDiff and LSpec
     defs[1].reg = 3;
     regs.c_b = "c3";
   }
@@ -306,7 +306,7 @@ std::optional<GeneratedShader> GeneratePowerShader(const ShaderOptions& o, Diagn
   if (chain.MaxShift() >= 3 && g.version < 14) {
     Error(diags, "T042",
           fmt::format("expected _x2/_x4 shifts for ps.{}.{} (_x8 is ps.1.4 only, "
-                      "ps1x-reference.md 6.2), found chain {}",
+                      "docs/hardware.md 6.2), found chain {}",
                       g.version / 10, g.version % 10, ChainText(chain)));
     return std::nullopt;
   }
@@ -327,7 +327,8 @@ std::optional<GeneratedShader> GeneratePowerShader(const ShaderOptions& o, Diagn
   l.regs.c_a = "c0";
   l.regs.c_b = "c1";
   if (per_pixel)
-    l.defs.push_back({0, {0, 0, 0, g.c}, "a = K^(-1/m), shared by every pixel (technique.md 4)"});
+    l.defs.push_back(
+        {0, {0, 0, 0, g.c}, "a = K^(-1/m), shared by every pixel (docs/technique.md 4)"});
   else {
     l.defs.push_back({0, {0, 0, 0, g.a_prime}, "a = A' = A K^(-1/m)"});
     l.defs.push_back({1, {0, 0, 0, g.b_prime}, "a = B' = B K^(-1/m)"});
@@ -347,7 +348,7 @@ std::optional<GeneratedShader> GeneratePowerShader(const ShaderOptions& o, Diagn
     Error(
         diags, "T041",
         fmt::format("expected at most 8 arithmetic slots and {} texture stages "
-                    "(ps1x-reference.md 1), found {} and {} for --use {} with m = {}",
+                    "(docs/hardware.md 1), found {} and {} for --use {} with m = {}",
                     stage_limit, g.arithmetic_slots, g.texture_stages, ShaderUseName(o.use), o.m));
     return std::nullopt;
   }

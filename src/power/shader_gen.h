@@ -1,4 +1,4 @@
-// Generates the seed's shaders for a given exponent, m and hardware profile (issue 5): commented
+// Generates the article's shaders for a given exponent, m and hardware profile: commented
 // ps.1.x text with the constants in `def` and the power chain on the alpha (scalar) pipe,
 // co-issued with vector work where the layout has some (docs/technique.md sections 3-5).
 #pragma once
@@ -16,7 +16,7 @@ namespace ps1x::power {
 
 enum class ShaderUse {
   kPlain,  // x = t0.r (stage 0), x^n in every channel of r0; per-pixel A' from stage 1 alpha
-  kPhong,  // the seed's Listing 14 layout (technique.md 5); per-pixel A' from stage 0 alpha
+  kPhong,  // the article's Listing 14 layout (docs/technique.md 5); per-pixel A' from stage 0 alpha
   kStep,   // smooth conditional: y = sat(x + 1 - threshold)^n, r0.rgb = lerp(low, high, y)
   kSpot,   // spotlight cone falloff: (L . axis)^n times the diffuse term N.L
 };

@@ -42,7 +42,7 @@ TEST(ShaderGen, PhongSeedLayout_PerPixelM8) {
   // Listing 14's budget: 1 dp3, 4 co-issued pairs, 2 closing slots; 3 texture stages.
   EXPECT_EQ(g->arithmetic_slots, 7);
   EXPECT_EQ(g->texture_stages, 3);
-  // c0.a = K^(-1/8) = 0.0743254 (technique.md 3); the chain starts with the per-pixel mad.
+  // c0.a = K^(-1/8) = 0.0743254 (docs/technique.md 3); the chain starts with the per-pixel mad.
   EXPECT_NE(g->text.find("0.0743254"), std::string::npos) << g->text;
   EXPECT_NE(g->text.find("+ mad_x4_sat r1.a, -t0.a, 1-r1.a, c0.a"), std::string::npos) << g->text;
   EXPECT_NE(g->text.find("+ mul_x4 r1.a, r1.a, r1.a"), std::string::npos);

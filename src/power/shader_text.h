@@ -38,7 +38,7 @@ std::string ShiftSuffix(int shift);  // "", "_x2", "_x4", "_x8", "_d2"
 std::string Num(double v);           // a def value, 9 significant digits
 
 // A def value that the profile quantizes to exactly `count` (the printed decimal is re-read as
-// a float and rounded with the profile's rule, ps1x-reference.md 2.1).
+// a float and rounded with the profile's rule, docs/hardware.md 2.1).
 double DefValueForCount(int64_t count, const Profile& p);
 
 // "; header" lines, then ps.1.V, the defs, the texture lines and the slots, comments aligned.

@@ -11,7 +11,7 @@ TEST(PowerTable, FitsOnlySkipsNBelowM) {
   r.ns = {8, 12, 100};
   auto t = BuildPowerTable(r, nullptr);
   ASSERT_TRUE(t);
-  // m = 8: 8, 12, 100; m = 16: 100 only (m bounds the smallest n, technique.md 2).
+  // m = 8: 8, 12, 100; m = 16: 100 only (m bounds the smallest n, docs/technique.md 2).
   ASSERT_EQ(t->rows.size(), 4u);
   EXPECT_EQ(t->rows[3].fit.m, 16);
   EXPECT_EQ(t->rows[3].fit.n, 100);
@@ -40,7 +40,7 @@ TEST(PowerTable, Refusals) {
 TEST(PowerTable, PerPixelRowsWorstAndDesigns) {
   TableRequest r;
   r.ms = {8};
-  r.ns = {16, 100, 200};  // MaxN of the all-_x4 m = 8 chain is 116.34 (technique.md 3)
+  r.ns = {16, 100, 200};  // MaxN of the all-_x4 m = 8 chain is 116.34 (docs/technique.md 3)
   r.profile = *FindBuiltinProfile("nv2x");
   r.per_pixel = true;
   r.optimize = true;

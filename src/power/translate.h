@@ -1,4 +1,4 @@
-// The seed's TranslateTexture (Listing 10; docs/technique.md section 4): a per-texel exponent
+// The article's TranslateTexture (Listing 10; docs/technique.md section 4): a per-texel exponent
 // map becomes A' = A(n) K^(-1/m) in an 8-bit alpha channel, for the per-pixel shader
 //   mad_x4_sat r.a, -t.a, 1-r.a, c.a      (c.a = K^(-1/m))
 // A' lies in [K^(-1/m), 1] for n in [m, MaxN]; outside that range n cannot be encoded, and the

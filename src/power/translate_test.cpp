@@ -16,7 +16,7 @@ TEST(Translate, SeedEndpoints) {
   ASSERT_TRUE(maxn);
   EXPECT_EQ(EncodeExponent(8, chain, maxn->max_n), 19);
   EXPECT_EQ(EncodeExponent(maxn->max_n, chain, maxn->max_n), 255);
-  // n = 100: A = 11.576 (technique.md 2) -> A' = 0.8604 -> 219.4 -> 219.
+  // n = 100: A = 11.576 (docs/technique.md 2) -> A' = 0.8604 -> 219.4 -> 219.
   EXPECT_EQ(EncodeExponent(100, chain, maxn->max_n), 219);
   EXPECT_FALSE(EncodeExponent(7.9, chain, maxn->max_n));
   EXPECT_FALSE(EncodeExponent(117, chain, maxn->max_n));

@@ -18,7 +18,7 @@ bool Profile::Runs(int version) const {
 
 namespace {
 
-// The built-in profiles, one row each. Facts and their sources are in ps1x-reference.md
+// The built-in profiles, one row each. Facts and their sources are in docs/hardware.md
 // sections 7.1 and 8; what is not confirmed is said so in `assumptions`.
 std::vector<Profile> MakeBuiltins() {
   std::vector<Profile> p;
@@ -28,7 +28,7 @@ std::vector<Profile> MakeBuiltins() {
     nv.summary = "GeForce3/4 Ti register combiners: 9-bit signed, step 1/255, range [-256/255, 1]";
     nv.assumptions =
         "Known: combiner maths is 9-bit signed fixed point, 1.0 = 255, lowest -256 "
-        "(NV_register_combiners, ps1x-reference.md 8); outputs clamp to [-1,1] at every stage; "
+        "(NV_register_combiners, docs/hardware.md 8); outputs clamp to [-1,1] at every stage; "
         "unsigned input mappings floor negatives at 0 before _bias, _bx2 and 1-x (NVRC Table 4, "
         "6.3). Assumed (UNCONFIRMED): round to nearest with ties up (NV20 rounding mode unknown); "
         "products are exact before one rounding; _sat clamps to [0,1] after the shift.";
@@ -65,7 +65,7 @@ std::vector<Profile> MakeBuiltins() {
         "Known: DX8 guarantees at least 8 bits of intermediate precision and a range of at "
         "least [-1,1] (D80, DDK). Assumed: exactly 8 binary fractional bits, round to nearest "
         "with ties up, exact source modifiers. On this grid 0.5 is representable, so cnd's "
-        "'> 0.5' and NV's '>= 0.5' differ at exactly 0.5 (ps1x-reference.md 7).";
+        "'> 0.5' and NV's '>= 0.5' differ at exactly 0.5 (docs/hardware.md 7).";
     d.versions = {11, 12, 13, 14};
     d.grid_denominator = 256;
     d.range_min = -256;
@@ -80,7 +80,7 @@ std::vector<Profile> MakeBuiltins() {
         "No quantization or range clamp (what Wine and DXVK run); constants, colours, _sat kept";
     f.assumptions =
         "Registers are 32-bit floats with no grid and no range clamp, as modern translators run "
-        "ps.1.x. Still clamps constants to [-1,1] (real hardware and Wine do, ps1x-reference.md "
+        "ps.1.x. Still clamps constants to [-1,1] (real hardware and Wine do, docs/hardware.md "
         "2.1), saturates v# to [0,1], honours _sat, and reads 8-bit textures.";
     f.versions = {11, 12, 13, 14};
     f.grid_denominator = 0;
@@ -191,7 +191,7 @@ std::optional<Profile> LoadProfileFile(const std::string& path, Diagnostics* dia
   get_string("summary", &p.summary, false);
   get_string("assumptions", &p.assumptions, false);
   // Counts must stay exact in a float (2^24) after a product of two largest magnitudes is
-  // rounded; the limits below keep |range| * grid small enough (design.md decision 2).
+  // rounded; the limits below keep |range| * grid small enough (docs/design.md decision 2).
   get_int("grid_denominator", &p.grid_denominator, true, 0, 1 << 16);
   bool is_float = p.grid_denominator == 0;
   get_int("range_min", &p.range_min, !is_float, -(1L << 20), 0);

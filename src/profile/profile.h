@@ -1,4 +1,4 @@
-// A hardware profile is data (design.md decision 1): how one chip quantized and clamped.
+// A hardware profile is data (docs/design.md decision 1): how one chip quantized and clamped.
 // Built-in profiles are a table (profile.cpp); users may load more from JSON.
 #pragma once
 
@@ -20,7 +20,7 @@ enum class Rounding {
 struct Profile {
   std::string name;           // "nv2x"
   std::string summary;        // one line
-  std::string assumptions;    // what is known, what is assumed, with sources (ps1x-reference.md)
+  std::string assumptions;    // what is known, what is assumed, with sources (docs/hardware.md)
   std::vector<int> versions;  // ps versions it runs: 11, 12, 13, 14
 
   // Grid: a register component is an integer count k of steps of 1/grid_denominator.
@@ -35,10 +35,10 @@ struct Profile {
   int texture_bits = 8;
   int color_bits = 8;
   bool clamp_constants =
-      true;  // constants clamped to [-1,1] (ps1x-reference.md 2.1), then quantized
+      true;  // constants clamped to [-1,1] (docs/hardware.md 2.1), then quantized
 
   // NV register combiners' unsigned input mappings floor negative inputs at 0 before
-  // _bias, _bx2 and 1-x (ps1x-reference.md 6.3, NVRC Table 4).
+  // _bias, _bx2 and 1-x (docs/hardware.md 6.3, NVRC Table 4).
   bool unsigned_mapping_clamps = false;
 
   bool IsFloat() const { return grid_denominator == 0; }

@@ -10,7 +10,7 @@ Exact One(Exact) {
 float One(float) {
   return 1.0f;
 }
-// cnd: "s0 > 0.5" (D3D and ATI CND, ps1x-reference.md 7 "cnd threshold"): 2n > q, exactly.
+// cnd: "s0 > 0.5" (D3D and ATI CND, docs/hardware.md 7 "cnd threshold"): 2n > q, exactly.
 bool GreaterThanHalf(Exact v) {
   return 2 * v.n > v.q;
 }

@@ -1,4 +1,4 @@
-// The arithmetic op table (ps1x-reference.md section 4, docs/arithmetic.md step 4): one row per
+// The arithmetic op table (docs/hardware.md section 4, docs/arithmetic.md step 4): one row per
 // opcode, written once over a value type V that is either `Exact` (a quantized profile: exact
 // integer rationals, the docs' N/Q) or `float` (the float profile). Sources arrive after the
 // replicate selector and source modifiers; the caller applies shift, rounding, _sat, the range
@@ -16,12 +16,12 @@ template <class V>
 struct ArithArgs {
   std::array<std::array<V, 4>, 3> src{};  // s0, s1, s2 after selector and modifiers
   // bem only: the bump matrix of stage n (n = the destination register number), D3DTSS order
-  // m00, m01, m10, m11 (ps1x-reference.md 4, `bem`).
+  // m00, m01, m10, m11 (docs/hardware.md 4, `bem`).
   std::array<V, 4> bump{};
   // cnd: the component of s0 tested for every result component, or -1 to test per component.
   // ps.1.1-1.3 test r0.a for all components (src0 must be r0.a); ps.1.4 is per component.
   int cnd_component = -1;
-  // ps1x-reference.md 11.1: a co-issued (`+`) ps.1.1-1.3 cnd writing rgb ignores its condition
+  // docs/hardware.md 11.1: a co-issued (`+`) ps.1.1-1.3 cnd writing rgb ignores its condition
   // and returns src1 on real drivers; Wine does the same. Set by the interpreter.
   bool cnd_always_src1 = false;
 };

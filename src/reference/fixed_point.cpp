@@ -86,7 +86,7 @@ int64_t ClampToRange(int64_t count, const Profile& profile, bool* clipped) {
 }
 
 double ConstantValue(float c, const Profile& profile) {
-  // ps1x-reference.md 2.1: real hardware clamps constants (def included) to [-1,1] on 1.x.
+  // docs/hardware.md 2.1: real hardware clamps constants (def included) to [-1,1] on 1.x.
   double clamped = profile.clamp_constants ? std::clamp(static_cast<double>(c), -1.0, 1.0) : c;
   if (profile.IsFloat()) return FlushDenormal(static_cast<float>(clamped));
   return static_cast<double>(ClampToRange(RealToCount(clamped, profile), profile, nullptr));
@@ -96,7 +96,7 @@ namespace {
 int64_t ColorLevels(const Profile& profile) {
   return (int64_t{1} << profile.color_bits) - 1;
 }
-// ps1x-reference.md 2.2: v# is saturated on input and iterated at low precision.
+// docs/hardware.md 2.2: v# is saturated on input and iterated at low precision.
 int64_t ColorLevel(float v, int64_t levels) {
   // Saturated without branches to libm: NaN and negatives fail `v >= 0` and read as 0.
   const double saturated = v >= 0.0f ? (v <= 1.0f ? static_cast<double>(v) : 1.0) : 0.0;
@@ -132,7 +132,7 @@ double ColorTable::operator()(float v) const {
 }
 
 double TexelValue(int k, bool is_signed, const Profile& profile) {
-  int64_t full_scale = is_signed ? 128 : 255;  // ps1x-reference.md 8: signed texels are k/128
+  int64_t full_scale = is_signed ? 128 : 255;  // docs/hardware.md 8: signed texels are k/128
   if (profile.IsFloat()) return static_cast<float>(k) / static_cast<float>(full_scale);
   return static_cast<double>(
       Round(int64_t{k} * profile.grid_denominator, full_scale, profile.rounding));
@@ -151,13 +151,13 @@ int SelectedComponent(Selector selector, int c) {
 
 int64_t ApplySourceModifiers(int64_t h, uint8_t mods, const Profile& profile) {
   const int64_t d = profile.grid_denominator;  // 0.5 in half-steps; 1.0 is 2D
-  // NVRC Table 4 (ps1x-reference.md 6.3, 11.9): the unsigned input mappings behind 1-x, _bias and
+  // NVRC Table 4 (docs/hardware.md 6.3, 11.9): the unsigned input mappings behind 1-x, _bias and
   // _bx2 floor negative inputs at 0; UNSIGNED_INVERT also caps at 1.
   if (profile.unsigned_mapping_clamps && (mods & (kModInvert | kModBias | kModBx2))) {
     h = std::max<int64_t>(h, 0);
     if (mods & kModInvert) h = std::min<int64_t>(h, 2 * d);
   }
-  // ps1x-reference.md 6.1: complement, then bias, then x2, then negate.
+  // docs/hardware.md 6.1: complement, then bias, then x2, then negate.
   if (mods & kModInvert) h = 2 * d - h;
   if (mods & kModBias) h = h - d;
   if (mods & kModBx2) h = 2 * (h - d);
@@ -197,12 +197,12 @@ Finished FinishExact(Exact v, int shift, bool sat, const Profile& profile) {
   // A count beyond int64 is clipped by the range clamp below anyway.
   const Int128 kLimit = Int128{1} << 62;
   auto count = static_cast<int64_t>(std::clamp(count128, -kLimit, kLimit));
-  if (sat) {  // ps1x-reference.md 6.2: _sat clamps to [0,1] after the shift
+  if (sat) {  // docs/hardware.md 6.2: _sat clamps to [0,1] after the shift
     int64_t s = std::clamp<int64_t>(count, 0, d);
     f.saturated = s != count;
     count = s;
   }
-  count = ClampToRange(count, profile, &f.clipped);  // ps1x-reference.md 6.1 step 4, 7
+  count = ClampToRange(count, profile, &f.clipped);  // docs/hardware.md 6.1 step 4, 7
   f.value = static_cast<double>(count);
   return f;
 }

@@ -1,5 +1,5 @@
 // The arithmetic core: the single C++ statement of every fixed-point rule of docs/arithmetic.md,
-// in the spec's order (ps1x-reference.md 6.1): input conversion, replicate selector, source
+// in the spec's order (docs/hardware.md 6.1): input conversion, replicate selector, source
 // modifiers, the operation (arith.h), shift, round once, _sat, range clamp, write mask.
 //
 // Units. A register component is an integer count k of grid steps 1/D (D = grid_denominator).
@@ -52,10 +52,10 @@ int64_t RealToCount(double x, const Profile& profile);
 int64_t ClampToRange(int64_t count, const Profile& profile, bool* clipped);
 
 // ---- Inputs (docs/arithmetic.md "Inputs"), giving register values (counts, or reals for float).
-// Constant: clamp to [-1,1] when the profile says so (ps1x-reference.md 2.1, 11.2), then
+// Constant: clamp to [-1,1] when the profile says so (docs/hardware.md 2.1, 11.2), then
 // Round(c * D); the count is kept inside the register range.
 double ConstantValue(float c, const Profile& profile);
-// Colour v#: saturate to [0,1] (ps1x-reference.md 2.2), quantize to color_bits
+// Colour v#: saturate to [0,1] (docs/hardware.md 2.2), quantize to color_bits
 // (q = floor(v (2^b - 1) + 0.5)), then Round(q D / (2^b - 1)) exactly.
 double ColorValue(float v, const Profile& profile);
 // ColorValue for every pixel of a frame: Round(q D / (2^b - 1)) tabled once per profile.
@@ -74,7 +74,7 @@ class ColorTable {
 // Texel channel: unsigned 8-bit k -> Round(k D / 255); signed 8-bit s -> Round(s D / 128).
 double TexelValue(int k, bool is_signed, const Profile& profile);
 
-// ---- Selector and source modifiers (ps1x-reference.md 6.1, 6.3, 6.4).
+// ---- Selector and source modifiers (docs/hardware.md 6.1, 6.3, 6.4).
 // Replicate selector: the component a result component c reads.
 int SelectedComponent(Selector selector, int c);
 // Source modifiers in half-steps, in spec order: NV unsigned-mapping clamp (profile), invert,

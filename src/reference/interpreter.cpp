@@ -3,18 +3,18 @@
 //
 // Choices where the spec leaves a value undefined (documented here and in docs/arithmetic.md,
 // and the GL engines make the same ones):
-// - `phase` (ps1x-reference.md 2.5): the alpha of every r# becomes 0; reading it before it is
+// - `phase` (docs/hardware.md 2.5): the alpha of every r# becomes 0; reading it before it is
 //   written again gives warning X001.
-// - texcrd's 4th channel (ps1x-reference.md 5.2) is 0. _dz/_dw give (x/d, y/d, 1/d) as ATI's
+// - texcrd's 4th channel (docs/hardware.md 5.2) is 0. _dz/_dw give (x/d, y/d, 1/d) as ATI's
 //   STR_DR/STQ_DQ swizzles do; a zero divisor gives 1.0 for each divided component.
 // - texm3x2pad/texm3x3pad: the float dot product stays in the pixel's addressing state for the
 //   texm3x2*/texm3x3* that follows; t(m) receives it quantized like texdp3 (what the stage image
 //   shows; validate/plan.h has the pads write t(m)), unclipped-counted, never read back.
 // - texkill'ed pixels run the remaining stages (their stage images keep the values), then
 //   receive the background colour in r0 and killed = 1.
-// - texm3x2depth / texdepth: depth clamped to [0,1] (Wine, ps1x-reference.md 11.3); pixels that
+// - texm3x2depth / texdepth: depth clamped to [0,1] (Wine, docs/hardware.md 11.3); pixels that
 //   do not write depth hold 0 in RunResult::depth.
-// - texbeml scales rgb only (NV OFFSET_TEXTURE_2D_SCALE, ps1x-reference.md 5.1), by the
+// - texbeml scales rgb only (NV OFFSET_TEXTURE_2D_SCALE, docs/hardware.md 5.1), by the
 //   luminance factor clamped to [0,1], in counts: round(count * L) with the profile's rounding.
 // - D3DTTFF_PROJECTED (ps.1.1-1.3 `tex` only): a zero divisor gives 1.0 for each divided
 //   coordinate, as _dw does (ExecutionPlan::TexCoordinate).
@@ -53,7 +53,7 @@ struct PixelState {
 };
 
 // One instruction's result, held until every instruction of the stage has read its sources
-// (ps1x-reference.md 6.6: both halves of a pair read before either writes).
+// (docs/hardware.md 6.6: both halves of a pair read before either writes).
 struct Pending {
   bool writes = false;
   Register reg;
@@ -182,7 +182,7 @@ Pending Interpreter::RunArith(const Instruction& ins, const PixelState& px,
   out.reg = ins.dst->reg;
   out.mask = ins.dst->mask;
   const bool quantized = !m_profile.IsFloat();
-  // ps1x-reference.md 4 cnd: 1.1-1.3 test r0.a for every component; 11.1: the co-issued rgb
+  // docs/hardware.md 4 cnd: 1.1-1.3 test r0.a for every component; 11.1: the co-issued rgb
   // cnd of 1.1-1.3 returns src1 whatever the condition (Wine's behaviour).
   const int cnd_component = m_version < 14 ? 3 : -1;
   const bool cnd_src1 = validate::CndReturnsSrc1(ins, m_version);
@@ -658,7 +658,7 @@ Vec4d Interpreter::RunPixel(int x, int y, const std::vector<const Stage*>& live,
   for (size_t s = 0; s < live.size(); ++s) {
     const Stage& st = *live[s];
     if (!alpha_lost && m_x.AfterPhase(st)) {
-      for (auto& r : px.r) r[3] = 0;  // ps1x-reference.md 2.5: alpha lost at `phase`
+      for (auto& r : px.r) r[3] = 0;  // docs/hardware.md 2.5: alpha lost at `phase`
       alpha_lost = true;
     }
     TraceStage* ts = nullptr;
@@ -755,7 +755,7 @@ void CheckPhaseAlpha(const Program& program, Diagnostics* diags) {
               {Severity::kWarning, "X001", program.file, src.loc,
                fmt::format("expected r{0}.a to be written after `phase` before it is read, "
                            "found a read of the alpha lost at the phase marker "
-                           "(ps1x-reference.md 2.5); every engine reads it as 0",
+                           "(docs/hardware.md 2.5); every engine reads it as 0",
                            src.reg.index)});
           alpha_lost[src.reg.index] = false;  // one warning per register
         }

@@ -1,5 +1,5 @@
 // The CPU reference interpreter: the single C++ statement of every hardware rule
-// (docs/arithmetic.md, ps1x-reference.md sections 4-7 and 11). It is the oracle every GL engine
+// (docs/arithmetic.md, docs/hardware.md sections 4-7 and 11). It is the oracle every GL engine
 // is compared against.
 #pragma once
 
@@ -67,7 +67,7 @@ struct ReferenceOutput {
 int RegisterToUnorm8(double value, const Profile& profile);
 
 // Warning X001 for each r#.a read after the ps.1.4 `phase` marker before it is written again
-// (ps1x-reference.md 2.5; every engine reads that alpha as 0). A property of the text, so all
+// (docs/hardware.md 2.5; every engine reads that alpha as 0). A property of the text, so all
 // engines report it alike.
 void CheckPhaseAlpha(const Program& program, Diagnostics* diags);
 

@@ -46,7 +46,7 @@ TEST(Constants, DefClampedAndApiOverrides) {
   ShaderInputs in = Frame(1, 1);
   // r0 = c0 - c1 = (255 - 128, -255 - 128 -> -383 -> clip -256, 0, -64 - 128 = -192)
   EXPECT_EQ(RunPixel(p, Prof("nv2x"), in), (std::array<double, 4>{127, -256, 0, -192}));
-  SetConst(&in, 1, 0, 0, 0, 0);  // API constant overrides the def (issue 3 contract)
+  SetConst(&in, 1, 0, 0, 0, 0);  // API constant overrides the def (README "ps1x run")
   EXPECT_EQ(RunPixel(p, Prof("nv2x"), in), (std::array<double, 4>{255, -255, 128, -64}));
 }
 
@@ -73,7 +73,7 @@ TEST(Phase, AlphaBecomesZeroAndReadWarns) {
 
 TEST(CndCoissueQuirk, RgbHalfReturnsSrc1) {
   // r0 = c0 with r0.a = 0 (condition false). Pair  mov r0.a, c3  +cnd r0.rgb, r0.a, c1, c2:
-  // ps1x-reference.md 11.1 / Wine: src1 (c1 = 1.0 -> 255) whatever the condition.
+  // docs/hardware.md 11.1 / Wine: src1 (c1 = 1.0 -> 255) whatever the condition.
   ShaderInputs in = Frame(1, 1);
   SetConst(&in, 0, 0, 0, 0, 0);
   SetConst(&in, 1, 1, 1, 1, 1);

@@ -1,7 +1,7 @@
-// The seed's power chain (technique.md sections 2, 3, 6): x^n ~= max(A x + B, 0)^m with m = 8,
-// run as  tex t0; mad_x4_sat r0, t0, c0, c1; mul_x4 r0, r0, r0 (x3)  over a 256x1 ramp texture.
+// The article's power chain (docs/technique.md sections 2, 3, 6): x^n ~= max(A x + B, 0)^m with m =
+// 8, run as  tex t0; mad_x4_sat r0, t0, c0, c1; mul_x4 r0, r0, r0 (x3)  over a 256x1 ramp texture.
 // A and B come from a small minimax fit written here (independent of src/power), checked
-// against technique.md's *checked* figures.
+// against docs/technique.md's *checked* figures.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -30,7 +30,7 @@ double LobeMax(double a, double b, double n, int m, double lo, double hi) {
   return worst;
 }
 
-// technique.md 2: A = (k^(n/m) - 1) / (k - 1), B = 1 - A, with k chosen so that the largest
+// docs/technique.md 2: A = (k^(n/m) - 1) / (k - 1), B = 1 - A, with k chosen so that the largest
 // error left of k equals the largest error right of k (bisection on the difference).
 Fit MinimaxFit(double n, int m) {
   auto coeffs = [&](double k, double* a, double* b) {
@@ -55,7 +55,7 @@ Fit MinimaxFit(double n, int m) {
 }
 
 TEST(PowerChainFit, MatchesTechniqueChecks) {
-  // technique.md 2 (*checked*): n = 16: A ~= 1.918, error ~= 0.0082; n = 100: A ~= 11.576,
+  // docs/technique.md 2 (*checked*): n = 16: A ~= 1.918, error ~= 0.0082; n = 100: A ~= 11.576,
   // error ~= 0.0149.
   Fit f16 = MinimaxFit(16, 8);
   EXPECT_NEAR(f16.a, 1.918, 0.002);
@@ -86,12 +86,12 @@ std::vector<double> RunChain(const Profile& profile, float a_scaled, float b_sca
 
 struct ChainRow {
   double n;
-  double
-      nv2x_table_error;  // technique.md 6, "1/255 grid, float-fit constants" (*checked* simulation)
+  double nv2x_table_error;  // docs/technique.md 6, "1/255 grid, float-fit constants" (*checked*
+                            // simulation)
 };
 
 TEST(PowerChain, FloatMatchesFitAndNv2xShowsQuantization) {
-  // technique.md 3: with _x4 on all four instructions K = 4^(2m-1) = 4^15 and A' = A K^(-1/m),
+  // docs/technique.md 3: with _x4 on all four instructions K = 4^(2m-1) = 4^15 and A' = A K^(-1/m),
   // B' = B K^(-1/m); K^(-1/8) = 0.074325.
   const int m = 8;
   const double k_root = std::pow(4.0, -15.0 / m);
@@ -141,10 +141,10 @@ TEST(PowerChain, FloatMatchesFitAndNv2xShowsQuantization) {
         "nv2x max error %.5f\n",
         row.n, float_vs_pow, fit.max_error, float_vs_fit, nv_vs_pow);
     EXPECT_GT(nv_vs_pow, float_vs_pow) << "n = " << row.n;
-    // Cross-check against technique.md 6's independent simulation of the same chain (1/255
+    // Cross-check against docs/technique.md 6's independent simulation of the same chain (1/255
     // grid, round to nearest, float-fit constants): 0.074, 0.050, 0.034.
     EXPECT_NEAR(nv_vs_pow, row.nv2x_table_error, 0.001) << "n = " << row.n;
-    EXPECT_LT(nv_vs_pow, 0.1) << "n = " << row.n << " (technique.md 6 bound)";
+    EXPECT_LT(nv_vs_pow, 0.1) << "n = " << row.n << " (docs/technique.md 6 bound)";
   }
 }
 

@@ -95,7 +95,7 @@ bool Sampleable(const StageBinding& stage) {
 }
 
 Texel8 Sample(const StageBinding& stage, const glm::vec3& coord, SampleInfo* info) {
-  Texel8 out;  // opaque black, unsigned (ps1x-reference.md 2.4)
+  Texel8 out;  // opaque black, unsigned (docs/hardware.md 2.4)
   const Texture& tex = stage.texture;
   if (!Sampleable(stage)) return out;
   out.is_signed = SignedChannels(tex.format);

@@ -26,7 +26,7 @@
 //
 // Formats (common/inputs.h): rgba8 gives four unsigned channels; V8U8 gives signed r, g and
 // unsigned b = a = 255 (1.0); Q8W8V8U8 four signed channels. An unbound stage (or a texture with
-// no texels) samples as opaque black (0, 0, 0, 1) (ps1x-reference.md 2.4).
+// no texels) samples as opaque black (0, 0, 0, 1) (docs/hardware.md 2.4).
 #pragma once
 
 #include <array>

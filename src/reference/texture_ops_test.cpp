@@ -1,4 +1,4 @@
-// The long tail of texture instructions (ps1x-reference.md 5.1, 5.2) on hand textures; each
+// The long tail of texture instructions (docs/hardware.md 5.1, 5.2) on hand textures; each
 // expected texel is derived in the comment from the addressing rule and sampling.h.
 #include <gtest/gtest.h>
 

@@ -91,7 +91,7 @@ glm::vec3 ToLight(const Light& l, const glm::vec3& p) {
   return l.directional ? glm::normalize(l.vector) : glm::normalize(l.vector - p);
 }
 
-// 0.5 (v + 1): a signed unit vector as a colour (technique.md section 5).
+// 0.5 (v + 1): a signed unit vector as a colour (docs/technique.md section 5).
 glm::vec4 Encode(const glm::vec3& v) {
   return glm::vec4(0.5f * (v + 1.0f), 1.0f);
 }

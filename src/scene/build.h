@@ -1,8 +1,8 @@
 // Scene -> one job per visible object: its validated shader, its profile and the per-pixel
 // inputs over the pixels it owns after the depth test. Engines then run each job; Compose puts
-// the results together. Only what a shader samples is built (design.md decision 4): no texture
+// the results together. Only what a shader samples is built (docs/design.md decision 4): no texture
 // for a stage no instruction reads, no job for an object that covers no pixel. A scene pays for
-// what it covers (design.md decision 11): each job runs over its object's bounding rectangle
+// what it covers (docs/design.md decision 11): each job runs over its object's bounding rectangle
 // alone, and its results are pasted into the frame.
 #pragma once
 

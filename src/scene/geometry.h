@@ -1,4 +1,4 @@
-// Object tessellation with tangent frames (GLM on the CPU, issue 6). Tangent space is
+// Object tessellation with tangent frames (GLM on the CPU). Tangent space is
 // (T, B, N) with T = dP/du and B = dP/dv, so a normal map's x runs along +u and y along +v
 // (v grows downwards in the texture, from the top row).
 #pragma once

@@ -1,4 +1,4 @@
-// Procedural maps for the seed's Figure 12 (technique.md section 5): wrinkled normal maps,
+// Procedural maps for the article's Figure 12 (docs/technique.md section 5): wrinkled normal maps,
 // faceted per-pixel exponent maps, spotted specular maps. Deterministic for a given seed on
 // every platform (a hash, not <random>'s implementation-defined distributions).
 #pragma once

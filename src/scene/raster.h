@@ -1,4 +1,4 @@
-// The scene rasterizer: geometry -> per-pixel shader inputs (issue 6). It runs once on the CPU,
+// The scene rasterizer: geometry -> per-pixel shader inputs. It runs once on the CPU,
 // before any engine, so that the reference, multipass and fused engines (and OSMesa and EGL)
 // consume identical inputs: ps1x studies the pixel shader's arithmetic, not a GL
 // implementation's rasterization rules, and golden images must not depend on the latter.

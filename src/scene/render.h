@@ -1,4 +1,4 @@
-// Renders a scene (issue 6): build the per-object jobs, run each through one engine session,
+// Renders a scene: build the per-object jobs, run each through one engine session,
 // compose the final image. Shared by `ps1x render`, golden cases and the benchmark.
 #pragma once
 
@@ -64,7 +64,7 @@ std::optional<SceneRender> RenderJobs(const Scene& scene, const SceneJobs& jobs,
                                       const RenderOptions& options, engine::Session& session,
                                       Diagnostics* diags);
 
-// Banding measure (issue 6), inside one object's highlight: the pixels whose exact colour's
+// Banding measure, inside one object's highlight: the pixels whose exact colour's
 // brightest channel is within `highlight_fraction` of the object's exact peak. Banding is a
 // smooth gradient broken into flat bands with jumps between them, so it is measured against the
 // exact image over the same pixels, in 8-bit levels of the red, green and blue channels:

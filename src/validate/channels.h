@@ -18,7 +18,7 @@ struct Operand {
 };
 
 // Channels of source `i` that the operation consumes, after the replicate selector
-// (ps1x-reference.md 4, 5, 6.4): per-component ops read the written channels, dp3 rgb, dp4 rgba.
+// (docs/hardware.md 4, 5, 6.4): per-component ops read the written channels, dp3 rgb, dp4 rgba.
 uint8_t SourceChannels(const Instruction& ins, size_t i, int version);
 
 // Registers the instruction reads, one entry per source operand (plus texkill's and texdepth's
@@ -30,7 +30,7 @@ std::vector<Operand> RegisterReads(const Instruction& ins, int version);
 // register (their effects are the pixel kill and depth).
 std::optional<Operand> RegisterWrite(const Instruction& ins, int version);
 
-// ps1x-reference.md 11.1: the co-issued rgb cnd of ps.1.1-1.3 returns src1 whatever its
+// docs/hardware.md 11.1: the co-issued rgb cnd of ps.1.1-1.3 returns src1 whatever its
 // condition (Wine's behaviour; docs/arithmetic.md "Values the spec leaves undefined"), so it
 // consumes nothing of src0. The one statement of the rule: the reference, the emitters and the
 // plan ask here.

@@ -1,4 +1,4 @@
-// Co-issue (ps1x-reference.md 6.6): `+` joins an arithmetic instruction to the one before; one
+// Co-issue (docs/hardware.md 6.6): `+` joins an arithmetic instruction to the one before; one
 // half writes the vector pipe (.rgb) and the other the scalar pipe (.a); dp4 and bem use both
 // pipes; a dot product cannot be the scalar-only half (D80).
 #include <fmt/format.h>

@@ -1,4 +1,4 @@
-// Data flow (ps1x-reference.md 2.3, 2.5, 5.2, 12): no r# (or 1.1-1.3 t#) channel is read before
+// Data flow (docs/hardware.md 2.3, 2.5, 5.2, 12): no r# (or 1.1-1.3 t#) channel is read before
 // an instruction wrote it; r0 is written; crossing `phase` destroys the alpha of every r#
 // (a warning when read without a rewrite: D3D8 accepted it, the value is undefined); a phase-2
 // texld from r# needs that r#'s xyz written in phase 1; texdepth and texm3x2depth consume their

@@ -1,4 +1,4 @@
-// def values (ps1x-reference.md 2.1, 4): D3D documents [-1,1]; real hardware clamps larger
+// def values (docs/hardware.md 2.1, 4): D3D documents [-1,1]; real hardware clamps larger
 // values (WINE-T9), so anything outside is a warning that says what the shader will see.
 #include <fmt/format.h>
 

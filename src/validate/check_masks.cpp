@@ -1,4 +1,4 @@
-// Write masks and source selectors per version (ps1x-reference.md 6.4, 6.5): 1.1-1.3 write
+// Write masks and source selectors per version (docs/hardware.md 6.4, 6.5): 1.1-1.3 write
 // .rgba, .rgb or .a (cnd included, DXBC) and replicate only .a, or .b when writing .a alone;
 // dp3 there writes .rgb or .rgba; 1.4 takes any mask and .r .g .b .a. No arbitrary swizzles.
 #include <fmt/format.h>

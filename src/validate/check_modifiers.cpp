@@ -1,4 +1,4 @@
-// Instruction and source modifiers (ps1x-reference.md 6.2, 6.3, 2.1): _x8 _d4 _d8 are 1.4 only;
+// Instruction and source modifiers (docs/hardware.md 6.2, 6.3, 2.1): _x8 _d4 _d8 are 1.4 only;
 // invert stands alone; negate may join one of _bias/_bx2/_x2; source _x2 is 1.4 only; modifiers
 // on constants fail in 1.4 and are undefined (a warning) in 1.1-1.3; _dz/_dw belong to texld and
 // texcrd. Texture-instruction sources are checked in check_texture.cpp.

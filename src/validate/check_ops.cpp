@@ -1,4 +1,4 @@
-// Rules of single arithmetic instructions (ps1x-reference.md 4, 12): 1.1-1.3 cnd tests exactly
+// Rules of single arithmetic instructions (docs/hardware.md 4, 12): 1.1-1.3 cnd tests exactly
 // r0.a; 1.2/1.3 cmp may not write one of its sources; bem writes .rg, only in phase 1, once.
 #include <fmt/format.h>
 

@@ -1,4 +1,4 @@
-// ps.1.4 rules (ps1x-reference.md 2.2, 2.4, 2.5, 5.2, 12): v# in phase 2 only; arithmetic never
+// ps.1.4 rules (docs/hardware.md 2.2, 2.4, 2.5, 5.2, 12): v# in phase 2 only; arithmetic never
 // touches t#; texld from r# is a phase-2 dependent read; _dz at most twice and only on such a
 // source, _dw only on a t#.xyw source; one of .xyz/.xyw per t#; texdepth on r5, after the
 // phase marker; a texture instruction's r# destination once per phase (ATI_fs, assumed).

@@ -1,4 +1,4 @@
-// Read ports (ps1x-reference.md 1, D9-REG): distinct registers of one type per instruction, and
+// Read ports (docs/hardware.md 1, D9-REG): distinct registers of one type per instruction, and
 // at most 3 of one type over both halves of a co-issued pair (D81-REG).
 #include <fmt/format.h>
 

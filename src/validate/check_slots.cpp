@@ -1,4 +1,4 @@
-// Slot limits (ps1x-reference.md 1 and 3): 8 arithmetic and 4 texture slots in 1.1-1.3, 8 and 6
+// Slot limits (docs/hardware.md 1 and 3): 8 arithmetic and 4 texture slots in 1.1-1.3, 8 and 6
 // per phase in 1.4; at most 3 cmp and 4 dp4 in 1.2/1.3 (D9-cmp, D9-dp4).
 #include <fmt/format.h>
 

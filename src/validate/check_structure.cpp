@@ -1,4 +1,4 @@
-// Availability and order (ps1x-reference.md 3 and 12: version line, defs first, texture block
+// Availability and order (docs/hardware.md 3 and 12: version line, defs first, texture block
 // before arithmetic block per phase, one phase marker) and register operands (section 1).
 #include <fmt/format.h>
 

@@ -1,4 +1,4 @@
-// Texture-instruction rules (ps1x-reference.md 5.1, 5.2, 12): no write masks (but 1.4 texld and
+// Texture-instruction rules (docs/hardware.md 5.1, 5.2, 12): no write masks (but 1.4 texld and
 // texcrd), no instruction modifiers, no source modifiers except the allowed _bx2 (and 1.4's
 // _dz/_dw, checked in check_phase.cpp); in 1.1-1.3 the source register is lower than the
 // destination; texm3x2/texm3x3 sequences are consecutive with one source; a t# read by

@@ -1,6 +1,6 @@
-// Every validation rule of ps1x-reference.md section 12 (plus the per-version rules of sections
-// 1-6 it summarises) has its own diagnostic code: one row per rule (style.md rule 3). Codes are
-// stable; README documents them. Warnings are what D3D8 accepted but left undefined.
+// Every validation rule of docs/hardware.md section 12 (plus the per-version rules of sections
+// 1-6 it summarises) has its own diagnostic code: one row per rule (CONTRIBUTING.md style rule 3).
+// Codes are stable; README documents them. Warnings are what D3D8 accepted but left undefined.
 #pragma once
 
 #include <string_view>

@@ -14,7 +14,7 @@ Checker::Checker(const Program& p, const VersionLimits& l, const Profile& prof)
       phase_marker = static_cast<int>(i);
       break;
     }
-  // A shader without `phase` is all phase 2 (ps1x-reference.md 2.5).
+  // A shader without `phase` is all phase 2 (docs/hardware.md 2.5).
   if (phase_marker >= 0)
     for (size_t i = 0; i < static_cast<size_t>(phase_marker); ++i) phase_of[i] = 1;
   for (size_t i = 1; i < n; ++i) {

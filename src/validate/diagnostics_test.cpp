@@ -1,6 +1,6 @@
 // One test per validation code (codes.h), driven by fixtures/diagnostics/Vnnn_*.psh: each file
 // states in its header the expected code, line:col and a message substring (written by hand
-// from ps1x-reference.md section 12), optionally the profile and other codes it must also raise.
+// from docs/hardware.md section 12), optionally the profile and other codes it must also raise.
 // Every valid fixture in fixtures/shaders/ must pass with the slot counts of its `; slots:` line.
 #include <fmt/format.h>
 #include <gtest/gtest.h>

@@ -1,5 +1,6 @@
-// Per-version limits of ps.1.1-1.4 as one table (style.md rule 3), one row per version, straight
-// from ps1x-reference.md section 1 ("Quick limits per version") and section 3 (counting).
+// Per-version limits of ps.1.1-1.4 as one table (CONTRIBUTING.md style rule 3), one row per
+// version, straight from docs/hardware.md section 1 ("Quick limits per version") and section 3
+// (counting).
 #pragma once
 
 #include <cstdint>

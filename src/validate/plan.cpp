@@ -1,7 +1,7 @@
 // MakePlan: stages (one instruction or a co-issued pair), per-channel reads and writes, and a
-// backward liveness pass from r0 (design.md decision 4: a stage whose results are never read is
-// not run). texkill, texdepth and texm3x2depth have effects outside the registers, so they are
-// always live. Crossing ps.1.4's `phase` destroys r#.a (ps1x-reference.md 2.5), so no phase-1
+// backward liveness pass from r0 (docs/design.md decision 4: a stage whose results are never read
+// is not run). texkill, texdepth and texm3x2depth have effects outside the registers, so they are
+// always live. Crossing ps.1.4's `phase` destroys r#.a (docs/hardware.md 2.5), so no phase-1
 // write of an alpha channel survives to a phase-2 read.
 #include "validate/plan.h"
 

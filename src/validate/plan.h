@@ -1,6 +1,6 @@
-// Program -> stages (design.md data flow "plan"). A stage is one texture instruction, one
+// Program -> stages (docs/design.md data flow "plan"). A stage is one texture instruction, one
 // arithmetic instruction, or one co-issued pair (the `+` line joins the line before it).
-// Only what the shader uses is modelled (design.md decision 4): a stage none of whose results
+// Only what the shader uses is modelled (docs/design.md decision 4): a stage none of whose results
 // reach r0 (or a texkill/depth output) is marked dead and not run.
 #pragma once
 
@@ -29,7 +29,7 @@ struct Stage {
   std::vector<RegisterUse> reads;   // registers (and channels) read, merged per register
   std::vector<RegisterUse> writes;  // registers (and channels) written
   bool live = true;                 // false: nothing it writes is ever used
-  // Live stages model only the channels used (design.md decision 4): an arithmetic instruction
+  // Live stages model only the channels used (docs/design.md decision 4): an arithmetic instruction
   // writes, counts and dumps only the channels of its destination that a later stage reads (or
   // r0's at the end); the half of a pair none of whose channels is read is dropped from
   // `instructions`, and `reads`/`writes` are those of what remains. One mask per entry of

@@ -1,5 +1,5 @@
 // MakePlan: stages, per-channel reads/writes and liveness, each expectation derived by hand
-// from the shader's data flow (design.md decision 4, ps1x-reference.md 2.5 and 6.6).
+// from the shader's data flow (docs/design.md decision 4, docs/hardware.md 2.5 and 6.6).
 #include "validate/plan.h"
 
 #include <gtest/gtest.h>
@@ -109,7 +109,7 @@ TEST(Plan, PairHalfWhoseChannelsAreNeverRead_IsDropped) {
 }
 
 TEST(Plan, CoissuedRgbCndReturnsSrc1_ItsConditionIsNotRead) {
-  // ps1x-reference.md 11.1: the co-issued rgb cnd of 1.1 returns src1, so r0.a written by the
+  // docs/hardware.md 11.1: the co-issued rgb cnd of 1.1 returns src1, so r0.a written by the
   // first mov is never consumed and that stage is dead.
   Plan plan = PlanOf("ps.1.1\nmov r0.a, v1\nmov r1.a, v0\n+cnd r1.rgb, r0.a, v0, v1\nmov r0, r1\n");
   ASSERT_EQ(plan.stages.size(), 3u);

@@ -1,4 +1,4 @@
-// Instruction counting (ps1x-reference.md section 3): shared by the slot checks and the
+// Instruction counting (docs/hardware.md section 3): shared by the slot checks and the
 // staging report.
 #pragma once
 

@@ -1,5 +1,5 @@
-// Program -> diagnostics + staging report (design.md data flow "validate(version, profile)").
-// Every rule of ps1x-reference.md section 12 has its own code (validate/codes.h); one check per
+// Program -> diagnostics + staging report (docs/design.md data flow "validate(version, profile)").
+// Every rule of docs/hardware.md section 12 has its own code (validate/codes.h); one check per
 // concern lives in its own check_*.cpp (SPIRV-Tools style).
 #pragma once
 
@@ -20,7 +20,7 @@ struct SlotCount {
 };
 
 struct PhaseSlots {
-  int phase = 2;  // 1 or 2 (a shader without `phase` is all phase 2, ps1x-reference.md 2.5)
+  int phase = 2;  // 1 or 2 (a shader without `phase` is all phase 2, docs/hardware.md 2.5)
   SlotCount arith;
   SlotCount texture;
 };

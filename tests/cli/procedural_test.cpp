@@ -1,4 +1,4 @@
-// Procedural textures of the `ps1x run` contract (issue 3). Expected texels are the contract's
+// Procedural textures of the `ps1x run` contract. Expected texels are the contract's
 // words evaluated by hand: ramp (x, y) = (x, y, 0, 255); checker:SIZE alternates 0 and 255.
 #include "image/procedural.h"
 

@@ -1,4 +1,4 @@
-// End-to-end `ps1x run` (issue 3): tiny shaders written here, run through the built binary, and
+// End-to-end `ps1x run`: tiny shaders written here, run through the built binary, and
 // the -o image, --json summary and --trace checked against values derived by hand in each test
 // from the contract (docs/arithmetic.md "Inputs", the 8-bit target rule in README "ps1x run").
 #include <fmt/format.h>
@@ -450,7 +450,7 @@ TEST_F(RunCli, RenderDump_ObjectImagesCoverTheirFrameRect) {
   }
 }
 
-// Issue 4 "Done when": `ps1x run --engine multipass|fused --dump DIR` on every fixture shader,
+// `ps1x run --engine multipass|fused --dump DIR` on every fixture shader,
 // on OSMesa and on EGL surfaceless (one test per backend). Every stage stays comparable with the
 // reference's own dump: the same stages, registers, per-channel min/max and clip/saturate counts
 // (multipass), and the same final 8-bit image bytes (both GL engines), with all four stages bound

@@ -1,4 +1,4 @@
-// The `ps1x run` input contract (issue 3): flags -> ShaderInputs. Expected values come from the
+// The `ps1x run` input contract: flags -> ShaderInputs. Expected values come from the
 // contract text (u = (x+0.5)/W, ORIGIN + u*DU + v*DV, defaults) worked out by hand here.
 #include "run/run_options.h"
 

@@ -1,5 +1,5 @@
 // libFuzzer target: any bytes -> Parse -> Validate (every built-in profile) -> MakePlan ->
-// Print -> Parse again. Issue 2: empty, binary, huge or non-UTF-8 input gets a diagnostic, never
+// Print -> Parse again. Empty, binary, huge or non-UTF-8 input gets a diagnostic, never
 // a crash; ASan/UBSan catch memory and undefined-behaviour bugs. Two properties are asserted:
 // a printed program parses back to the same IR (round trip), and a valid shader's plan refers
 // only to instructions that exist.

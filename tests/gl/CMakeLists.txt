@@ -1,4 +1,4 @@
-# Determinism variants of the gl module's differential tests (issue 4): the same exact
+# Determinism variants of the gl module's differential tests: the same exact
 # comparisons against the int64 statement of docs/arithmetic.md under other llvmpipe thread
 # counts, an older instruction set, and EGL surfaceless. Every variant must match the reference
 # bit for bit, so they all agree with each other.
@@ -19,7 +19,7 @@ if(TARGET ps1x_gl_test)
   endforeach()
 endif()
 
-# The same determinism variants for the engines (issue 4): multipass and fused against the
+# The same determinism variants for the engines: multipass and fused against the
 # reference on random valid programs and the staging chain, under each variant; the full
 # fixture sweep runs once in the plain `engine.` tests (each variant recompiles every program,
 # a CPU-caps variant defeats Mesa's shader cache). GlEngines.OsMesaAndEgl_IdenticalBytes (in

@@ -1,4 +1,4 @@
-# Golden-image cases (issue 8): one CTest test per fixtures/golden/<case>/case.json, named
+# Golden-image cases: one CTest test per fixtures/golden/<case>/case.json, named
 # golden.<case>, so `ctest -R golden` runs them (on OSMesa for the GL engines).
 #
 # PS1X_GOLDEN_ENGINE overrides every case's engine; empty (the default) runs each case's own,

@@ -1,5 +1,5 @@
 #!/bin/sh
-# `ps1x golden` exit codes (issue 8) on a copy of one case, so the fixtures are never written:
+# `ps1x golden` exit codes on a copy of one case, so the fixtures are never written:
 # check 0 pass / 1 fail / 2 input error; update 1 changed / 0 unchanged. Usage: cli_exit_codes.sh PS1X SRC
 set -u
 PS1X=$1
