@@ -198,6 +198,17 @@ std::string CopyInto(const std::string& temp, const std::string& target, const s
   return why;
 }
 
+// The folders above an output are made as `mkdir -p` would (they are not outputs of the run and
+// stay when it fails). "" or why not.
+std::string MakeParents(const std::string& path) {
+  std::error_code ec;
+  const fs::path parent = fs::path(path).lexically_normal().parent_path();
+  if (parent.empty() || fs::is_directory(parent, ec)) return {};
+  if (!fs::create_directories(parent, ec) && ec)
+    return fmt::format("cannot create '{}': {}", parent.string(), ec.message());
+  return {};
+}
+
 }  // namespace
 
 std::string OpenErrorText(int err) {
@@ -229,6 +240,7 @@ OutputBatch::~OutputBatch() {
 }
 
 std::string OutputBatch::Add(const std::string& path, const WriteFn& write) {
+  if (std::string why = MakeParents(path); !why.empty()) return why;
   Target t;
   if (std::string why = Resolve(path, &t); !why.empty()) return why;
   // A device's folder (/dev) is no place for a temporary file: use the system's.
@@ -257,6 +269,7 @@ std::string OutputBatch::AddDirectory(const std::string& dir, bool reuse, std::s
     *write_into = dir;
     return {};
   }
+  if (std::string why = MakeParents(dir); !why.empty()) return why;
   // mkdir is atomic: of concurrent runs exactly one creates the name.
   if (mkdir(dir.c_str(), 0777) != 0) {
     if (errno == EEXIST)

@@ -403,6 +403,26 @@ TEST_F(RunCli, Dump_WritesManifestAndRefusesExistingDir) {
   EXPECT_EQ(r.rc, 0) << r.err;
 }
 
+// The README's first command dumps into out/figure12 on a fresh clone: folders above a new
+// --dump folder (and above -o) are made as `mkdir -p` would, for run and render alike.
+TEST_F(RunCli, Dump_MakesTheFoldersAboveIt) {
+  std::string shader = Shader("tex.psh", "ps.1.1\ntex t0\nmov r0, t0\n");
+  std::string dir = Path("a/b/dump");
+  Result r = Run({shader, "--size", "4x4", "--texture", "0=checker:64", "--dump", dir, "-o",
+                  Path("c/d/final.png")});
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_TRUE(fs::exists(fs::path(dir) / "manifest.json"));
+  EXPECT_TRUE(fs::exists(Path("c/d/final.png")));
+  std::string scene = Path("one.json");
+  std::ofstream(scene) << R"({"size": [16, 16], "lights": [{"direction": [0.4, 0.5, 1]}],
+    "objects": [{"name": "s", "type": "sphere", "segments": 8, "rings": 4,
+                 "material": {"n": 16}}]})";
+  r = Command("render", {scene, "--dump", Path("e/f/dump"), "-o", Path("e/f/frame.png")});
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_TRUE(fs::exists(fs::path(Path("e/f/dump")) / "render.json"));
+  EXPECT_TRUE(fs::exists(Path("e/f/frame.png")));
+}
+
 // `ps1x render --dump`: each object's stage images cover its bounding rectangle, which its
 // manifest places in the frame; the JSON summary reports the same rectangle and the time split.
 TEST_F(RunCli, RenderDump_ObjectImagesCoverTheirFrameRect) {
