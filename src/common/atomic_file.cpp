@@ -198,8 +198,8 @@ std::string CopyInto(const std::string& temp, const std::string& target, const s
   return why;
 }
 
-// The folders above an output are made as `mkdir -p` would (they are not outputs of the run and
-// stay when it fails). "" or why not.
+// The folders above a claimed output folder are made as `mkdir -p` would (they are not outputs
+// of the run and stay when it fails). "" or why not.
 std::string MakeParents(const std::string& path) {
   std::error_code ec;
   const fs::path parent = fs::path(path).lexically_normal().parent_path();
@@ -240,7 +240,6 @@ OutputBatch::~OutputBatch() {
 }
 
 std::string OutputBatch::Add(const std::string& path, const WriteFn& write) {
-  if (std::string why = MakeParents(path); !why.empty()) return why;
   Target t;
   if (std::string why = Resolve(path, &t); !why.empty()) return why;
   // A device's folder (/dev) is no place for a temporary file: use the system's.
